@@ -1,0 +1,80 @@
+"""The result of :func:`physics.simulate`: sampled coordinates, momenta and derived data."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .frames import position as _position
+from .hamiltonian import internal_energy, translational_energy
+from .params import Params
+
+__all__ = ["Trajectory", "COLUMNS"]
+
+Array = NDArray[np.float64]
+
+#: coordinate and momentum columns, in order
+COLUMNS = ("t", "u", "v", "alpha", "beta", "lam", "p_u", "p_v", "p_alpha", "p_beta", "p_lam")
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """Samples of one motion. Arrays all have len(t); angles are continuous in time except
+    that v (and alpha with it) jumps by +/- pi where the body passes through a pole."""
+
+    t: Array
+    u: Array
+    v: Array
+    alpha: Array
+    beta: Array
+    lam: Array
+    p_u: Array
+    p_v: Array
+    p_alpha: Array
+    p_beta: Array
+    p_lam: Array
+    params: Params
+    model: str
+    method: str
+
+    def __post_init__(self) -> None:
+        for name in COLUMNS:
+            arr = np.asarray(getattr(self, name), dtype=float)
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+
+    def __len__(self) -> int:
+        return int(self.t.size)
+
+    @property
+    def x(self) -> Array:
+        """The paper's x = -cos u."""
+        return -np.cos(self.u)
+
+    @property
+    def position(self) -> Array:
+        """Point X on the sphere of radius R (eq05), shape (len(t), 3)."""
+        return _position(self.u, self.v, self.params.R)
+
+    @property
+    def energy(self) -> Array:
+        """H along the trajectory (eq55 or eq74)."""
+        e_tr = translational_energy(self.params, self.u, self.p_u, self.p_v[0] if len(self) else 0.0,
+                                    self.p_alpha[0] if len(self) else 0.0)
+        if not len(self):
+            return np.empty(0)
+        e_int = internal_energy(self.params, self.lam, self.p_lam, self.p_alpha[0], self.p_beta[0], self.model)
+        return np.asarray(e_tr + e_int, dtype=float)
+
+    def head(self, n: int) -> Trajectory:
+        """The first ``n`` samples."""
+        values = {f.name: getattr(self, f.name) for f in fields(self)}
+        for name in COLUMNS:
+            values[name] = values[name][:n]
+        return Trajectory(**values)
+
+    def as_dict(self) -> dict[str, Array]:
+        """Columns by name (coordinates, momenta)."""
+        return {name: getattr(self, name) for name in COLUMNS}

@@ -1,0 +1,245 @@
+"""Closed-form translational motion on the sphere (eq61, eq67, eq69, eq71, eq72).
+
+x = -cos u is exactly harmonic for any constants (see the physics notes):
+
+    (m R^2 dx/dt)^2 = A1 + 2 A2 x - A3 x^2           (eq69)
+    x(t) = x_c + A sin(theta),  theta = omega t + theta0,
+    x_c = A2 / A3,  A^2 = A1 / A3 + x_c^2,  omega = sqrt(A3) / (m R^2)   (A3 > 0).
+
+With 1/(1 - x^2) split into partial fractions, v (eq71) and the translational part of alpha
+(eq72) are sums of the elementary integral
+
+    int dpsi / (b + A cos psi) = (1/s) [psi - 2 atan2(rho sin psi, 1 + rho cos psi)],
+    s = sqrt(b^2 - A^2),  rho = A / (b + s),
+
+which is continuous in psi for |rho| < 1. At a pole passage (s = 0, |rho| = 1) its
+coefficient stays finite and the formula jumps by pi: v jumps by pi (the chart must) while
+the point on the sphere moves smoothly. 1 - x and 1 + x are computed as sums of
+non-negative terms, so positions near the poles do not suffer cancellation.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .constants import translational_quadratic
+from .hamiltonian import barrier_W, pole_numerators
+from .params import Params
+
+__all__ = ["TranslationalMotion", "x_of_t", "elementary_F"]
+
+Array = NDArray[np.float64]
+
+
+def x_of_t(A1: float, A2: float, A3: float, mR2: float, t: ArrayLike, t0: float = 0.0) -> Array:
+    """x(t) = A2/A3 + sqrt(A1/A3 + (A2/A3)^2) sin(sqrt(A3) (t - t0) / (m R^2)) (eq69 inverted).
+
+    The physics notes' form; needs A3 > 0 and a real amplitude.
+    """
+    if not A3 > 0.0:
+        raise ValueError(f"A3 must be > 0 for the harmonic form, got {A3!r}")
+    amp2 = A1 / A3 + (A2 / A3) ** 2
+    if amp2 < 0.0:
+        raise ValueError(f"A1/A3 + (A2/A3)^2 must be >= 0 (a real amplitude), got {amp2!r}")
+    t = np.asarray(t, dtype=float)
+    return A2 / A3 + math.sqrt(amp2) * np.sin(math.sqrt(A3) * (t - t0) / mR2)
+
+
+def elementary_F(psi: ArrayLike, rho: float) -> Array:
+    """s * int_0^psi dphi / (b + A cos phi) = psi - 2 atan2(rho sin psi, 1 + rho cos psi).
+
+    rho = A / (b + s) in [-1, 1]; continuous in psi for |rho| < 1, a staircase of 2 pi
+    steps at psi = pi (mod 2 pi) for |rho| = 1.
+    """
+    psi = np.asarray(psi, dtype=float)
+    return psi - 2.0 * np.arctan2(rho * np.sin(psi), 1.0 + rho * np.cos(psi))
+
+
+@dataclass(frozen=True)
+class _Pole:
+    """One pole's term of the partial fractions: 1 -/+ x = b + A cos(theta + shift)."""
+
+    b: float  # 1 - x_c (south) or 1 + x_c (north)
+    shift: float  # +pi/2 (south) or -pi/2 (north)
+    N: float  # barrier numerator at this pole
+    K: float  # its kappa part
+    coef: float  # (p_v -/+ p_alpha) / s, finite at a regular passage
+    rho: float
+    nearest: float  # 1 - x_max (south) or 1 + x_min (north), >= 0 when reachable only by passage
+
+    def F(self, theta: Array) -> Array:
+        return self.coef * elementary_F(theta + self.shift, self.rho)
+
+
+@dataclass(frozen=True)
+class TranslationalMotion:
+    """The translational motion of one state, evaluated in closed form at any time.
+
+    Built with :meth:`from_state`. Only A3 > 0 (oscillation in x) is handled here; with
+    A3 <= 0 the body always falls into a pole (see :meth:`singular_times`).
+    """
+
+    params: Params
+    p_v: float
+    p_alpha: float
+    v0: float
+    A1: float
+    A2: float
+    A3: float
+    x_c: float
+    A: float
+    omega: float
+    theta0: float
+    south: _Pole
+    north: _Pole
+
+    @classmethod
+    def from_state(cls, params: Params, u0: float, v0: float, p_u0: float, p_v: float, p_alpha: float) -> TranslationalMotion:
+        """Constants of the closed form from the state at t = 0."""
+        mR2 = params.mR2
+        opx0 = 2.0 * math.sin(0.5 * u0) ** 2
+        omx0 = 2.0 * math.cos(0.5 * u0) ** 2
+        x0 = -math.cos(u0)
+        w0 = float(barrier_W(params, opx0, omx0, p_v, p_alpha))
+        if not math.isfinite(w0):
+            raise ValueError("the state sits at a pole with an infinite barrier (N(cos u) != 0 at sin u = 0)")
+        C1sq = p_u0**2 + w0
+        A1, A2, A3 = translational_quadratic(C1sq, p_v, p_alpha, params)
+        if not A3 > 0.0:
+            raise ValueError(f"A3 = C1^2 + p_alpha^2 + kappa3 must be > 0 for a bounded translational motion, got {A3!r}")
+        omega = math.sqrt(A3) / mR2
+        x_c = A2 / A3
+        xdot0 = math.sin(u0) * p_u0 / mR2
+        d0 = x0 - x_c
+        A = math.hypot(d0, xdot0 / omega)
+        theta0 = math.atan2(d0, xdot0 / omega)
+        n_north, n_south = pole_numerators(params, p_v, p_alpha)
+        k1, k2, k3 = params.kappa
+        poles = []
+        for b, shift, N, K, pm in (
+            (1.0 - x_c, 0.5 * math.pi, n_south, k1 - 2.0 * k2 + k3, p_v - p_alpha),
+            (1.0 + x_c, -0.5 * math.pi, n_north, k1 + 2.0 * k2 + k3, p_v + p_alpha),
+        ):
+            s2 = N / A3  # = (1 -/+ x_max)(1 -/+ x_min), accurate: no cancellation
+            if N > 0.0:
+                s = math.sqrt(s2)
+                coef = pm / s
+                nearest = s2 / (b + A) if b + A > 0.0 else 0.0
+            elif N == 0.0 and K == 0.0:
+                s = 0.0  # regular passage through the pole: coef -> sign(pm) sqrt(A3)
+                coef = math.copysign(math.sqrt(A3), pm) if pm != 0.0 else math.sqrt(A3)
+                nearest = 0.0
+            else:
+                s = 0.0  # the pole is reached with a singular barrier: see singular_times
+                coef = 0.0
+                nearest = 0.0
+            rho = A / (b + s) if b + s > 0.0 else 0.0
+            rho = min(1.0, max(-1.0, rho))
+            poles.append(_Pole(b=b, shift=shift, N=N, K=K, coef=coef, rho=rho, nearest=nearest))
+        return cls(
+            params=params,
+            p_v=p_v,
+            p_alpha=p_alpha,
+            v0=v0,
+            A1=A1,
+            A2=A2,
+            A3=A3,
+            x_c=x_c,
+            A=A,
+            omega=omega,
+            theta0=theta0,
+            south=poles[0],
+            north=poles[1],
+        )
+
+    # -- the motion -------------------------------------------------------------------
+    @property
+    def period(self) -> float:
+        """Period of x(t): 2 pi m R^2 / sqrt(A3)."""
+        return 2.0 * math.pi / self.omega
+
+    @property
+    def x_range(self) -> tuple[float, float]:
+        """(x_min, x_max) of the orbit, clipped to [-1, 1]."""
+        return max(-1.0, self.x_c - self.A), min(1.0, self.x_c + self.A)
+
+    def theta(self, t: ArrayLike) -> Array:
+        return self.omega * np.asarray(t, dtype=float) + self.theta0
+
+    def x(self, t: ArrayLike) -> Array:
+        """x(t) = -cos u(t)."""
+        return self.x_c + self.A * np.sin(self.theta(t))
+
+    def one_pm_x(self, t: ArrayLike) -> tuple[Array, Array]:
+        """(1 + x, 1 - x) at t as sums of non-negative terms (no cancellation at a pole)."""
+        th = self.theta(t)
+        omx = self.south.nearest + 2.0 * self.A * np.sin(0.25 * np.pi - 0.5 * th) ** 2
+        opx = self.north.nearest + 2.0 * self.A * np.sin(0.25 * np.pi + 0.5 * th) ** 2
+        return opx, omx
+
+    def xdot(self, t: ArrayLike) -> Array:
+        """dx/dt."""
+        return self.A * self.omega * np.cos(self.theta(t))
+
+    def u(self, t: ArrayLike) -> Array:
+        """Polar angle u(t) in [0, pi], from 1 +/- x (accurate near both poles)."""
+        opx, omx = self.one_pm_x(t)
+        return 2.0 * np.arctan2(np.sqrt(opx), np.sqrt(omx))
+
+    def angles(self, t: ArrayLike) -> tuple[Array, Array]:
+        """(v(t), alpha_tr(t)): eq71 and the translational part of eq72, alpha_tr(0) = 0."""
+        t = np.asarray(t, dtype=float)
+        th = self.theta(t)
+        th0 = np.asarray(self.theta0)
+        fs = self.south.F(th) - self.south.F(th0)
+        fn = self.north.F(th) - self.north.F(th0)
+        scale = 1.0 / (2.0 * self.params.mR2 * self.omega)
+        v = self.v0 + scale * (fs + fn)
+        alpha_tr = -self.p_alpha * t / self.params.mR2 + scale * (fn - fs)
+        return v, alpha_tr
+
+    def p_u(self, t: ArrayLike) -> Array:
+        """p_u = m R^2 du/dt = m R^2 (dx/dt) / sin u, with its limit at a pole passage."""
+        opx, omx = self.one_pm_x(t)
+        sin_u = np.sqrt(opx * omx)
+        xd = self.xdot(t)
+        w = barrier_W(self.params, opx, omx, self.p_v, self.p_alpha)
+        C1sq = self.A3 - self.p_alpha**2 - self.params.kappa[2]
+        limit = np.sign(xd) * np.sqrt(np.maximum(C1sq - np.asarray(w), 0.0))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            direct = self.params.mR2 * xd / sin_u
+        return np.where(sin_u > 1e-7, direct, limit)
+
+    # -- where the closed form stops ---------------------------------------------------
+    def singular_times(self) -> tuple[float, float, str]:
+        """(t_before, t_after, reason): the last time < 0 and first time > 0 at which the
+        body falls into a pole with a non-vanishing barrier numerator, or (-inf, inf, "")."""
+        best_b, best_f, reason = -math.inf, math.inf, ""
+        for pole, sign, name in ((self.south, 1.0, "south pole (u = pi)"), (self.north, -1.0, "north pole (u = 0)")):
+            if pole.N > 0.0 or (pole.N == 0.0 and pole.K == 0.0):
+                continue
+            if self.A == 0.0:
+                continue
+            r = min(1.0, pole.b / self.A)
+            # x reaches the pole where sign * sin(theta) = r
+            a = math.asin(r)
+            roots = (a, math.pi - a) if sign > 0 else (-a, math.pi + a)
+            for root in roots:
+                k_f = math.ceil((self.theta0 - root) / (2.0 * math.pi))
+                t_f = (root + 2.0 * math.pi * k_f - self.theta0) / self.omega
+                if t_f <= 0.0:
+                    t_f += 2.0 * math.pi / self.omega
+                t_b = t_f - 2.0 * math.pi / self.omega
+                if t_f < best_f:
+                    best_f = t_f
+                    reason = (
+                        f"the body falls into the {name}: its barrier numerator N = {pole.N:.6g} "
+                        "is not positive and the kappa potential is singular there"
+                    )
+                if t_b > best_b:
+                    best_b = t_b
+        return best_b, best_f, reason
