@@ -27,7 +27,7 @@ from .constants import Constants, constants
 from .errors import SingularMotion
 from .frames import body_frame, frame, position
 from .hamiltonian import hamiltonian, internal_energy, translational_energy
-from .initial import Feasibility, initial_state, translational_feasibility, internal_feasibility
+from .initial import Feasibility, initial_state, internal_feasibility, translational_feasibility
 from .params import MODELS, Params, State
 from .simulate import simulate
 from .trajectory import Trajectory

@@ -9,7 +9,7 @@ import numpy as np
 from .hamiltonian import internal_energy, translational_energy
 from .params import Params, State, check_model
 
-__all__ = ["Constants", "constants", "translational_quadratic", "internal_cubic"]
+__all__ = ["Constants", "constants", "internal_cubic", "translational_quadratic"]
 
 
 @dataclass(frozen=True)

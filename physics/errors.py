@@ -7,7 +7,7 @@ from typing import Any
 __all__ = ["SingularMotion"]
 
 
-class SingularMotion(ValueError):
+class SingularMotion(ValueError):  # noqa: N818 - the public name the issue asks for
     """The motion runs into a singularity of the model at time ``t``.
 
     ``t`` is the time of the singularity (model time units), ``kind`` a short tag

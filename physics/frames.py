@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["position", "frame", "body_frame", "rotation", "stretch"]
+__all__ = ["body_frame", "frame", "position", "rotation", "stretch"]
 
 Array = NDArray[np.float64]
 

@@ -13,11 +13,11 @@ from numpy.typing import ArrayLike, NDArray
 from .params import Params, State, check_model
 
 __all__ = [
-    "pole_numerators",
     "barrier_W",
-    "translational_energy",
-    "internal_energy",
     "hamiltonian",
+    "internal_energy",
+    "pole_numerators",
+    "translational_energy",
 ]
 
 Float = float | NDArray[np.float64]
@@ -36,9 +36,7 @@ def pole_numerators(params: Params, p_v: float, p_alpha: float) -> tuple[float, 
     return n_north, n_south
 
 
-def barrier_W(
-    params: Params, one_plus_x: ArrayLike, one_minus_x: ArrayLike, p_v: float, p_alpha: float
-) -> Float:
+def barrier_W(params: Params, one_plus_x: ArrayLike, one_minus_x: ArrayLike, p_v: float, p_alpha: float) -> Float:
     """W = N(cos u) / sin^2 u, the u-barrier of eq61 (so that C1^2 = p_u^2 + W).
 
     Written as -(p_alpha^2 + k3) + N_north / (2 (1 + x)) + N_south / (2 (1 - x)) with
@@ -88,7 +86,7 @@ def internal_energy(
     s1, s2, s3 = params.sigma
     lam = np.asarray(lam, dtype=float)
     p_lam = np.asarray(p_lam, dtype=float)
-    I = params.I  # noqa: E741
+    I = params.I
     out = (
         (p_lam**2 + s1) / (2.0 * I * np.cosh(2.0 * lam))
         + ((p_alpha + p_beta) ** 2 + s2) / (8.0 * I * np.sinh(lam) ** 2)
@@ -101,7 +99,9 @@ def hamiltonian(params: Params, state: State, model: str = "incompressible") -> 
     """Total energy of a state: eq55 (incompressible) or eq74 (gyroscope)."""
     check_model(model)
     if model == "incompressible" and not state.lam > 0.0:
-        raise ValueError(f"lam must be > 0 for the incompressible model (eq55 is singular at lam = 0), got {state.lam!r}")
+        raise ValueError(
+            f"lam must be > 0 for the incompressible model (eq55 is singular at lam = 0), got {state.lam!r}"
+        )
     e_tr = translational_energy(params, state.u, state.p_u, state.p_v, state.p_alpha)
     e_int = internal_energy(params, state.lam, state.p_lam, state.p_alpha, state.p_beta, model)
     e = float(e_tr + e_int)

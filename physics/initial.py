@@ -8,6 +8,7 @@ condition is a lower bound on C1^2 or C5^2, which :class:`Feasibility` reports.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -19,7 +20,7 @@ from .hamiltonian import barrier_W, pole_numerators
 from .internal import allowed_interval, cubic_P
 from .params import Params, State, check_model
 
-__all__ = ["Feasibility", "translational_feasibility", "internal_feasibility", "initial_state"]
+__all__ = ["Feasibility", "initial_state", "internal_feasibility", "translational_feasibility"]
 
 
 @dataclass(frozen=True)
@@ -68,6 +69,7 @@ def translational_feasibility(params: Params, C1sq: float, p_v: float, p_alpha: 
     if n_north < 0.0 or n_south < 0.0:
         c1_min = -math.inf  # an attractive pole: W -> -inf there
     else:
+
         def W(x: float) -> float:
             return float(barrier_W(params, 1.0 + x, 1.0 - x, p_v, p_alpha))
 
@@ -91,6 +93,7 @@ def internal_feasibility(params: Params, C5sq: float, p_alpha: float, p_beta: fl
     if barrier < 0.0:
         c5_min = -math.inf
     else:
+
         def g(w: float) -> float:  # y = 1 + w / (1 - w), w in (0, 1) covers y in (1, inf)
             y = 1.0 + w / (1.0 - w)
             return (b1 * y * y + b * y - s1) / (y**3 - y)
@@ -143,7 +146,7 @@ def initial_state(
     Raises ValueError naming the violated condition when no real motion exists.
     """
     check_model(model)
-    m, I, mR2 = params.m, params.I, params.mR2  # noqa: E741
+    m, I, mR2 = params.m, params.I, params.mR2
     for name, val in (("C2", C2), ("C4", C4), ("phase", phase), ("v0", v0), ("alpha0", alpha0), ("beta0", beta0)):
         if not math.isfinite(float(val)):
             raise ValueError(f"{name} must be finite, got {val!r}")
@@ -234,8 +237,10 @@ def initial_state(
         y0 = math.cosh(2.0 * lam0)
         Py = float(P(y0))
         if Py < 0.0:
-            lo, hi = _allowed_lams(P)
-            raise ValueError(f"lam0 = {lam0:.6g} is not reachable: P(cosh 2 lam0) = {Py:.6g} < 0 (eq70); allowed lam0: {lo}")
+            lo = _allowed_lams(P)
+            raise ValueError(
+                f"lam0 = {lam0:.6g} is not reachable: P(cosh 2 lam0) = {Py:.6g} < 0 (eq70); allowed lam0: {lo}"
+            )
         p_l = math.copysign(math.sqrt(Py) / math.sinh(2.0 * lam0), 1.0 if lam_rising else -1.0)
     return State(u=u0, v=v0, alpha=alpha0, p_u=p_u, p_v=p_v, p_alpha=p_a, beta=beta0, lam=lam0, p_beta=p_b, p_lam=p_l)
 
@@ -251,15 +256,15 @@ def _first_allowed(P: np.poly1d) -> float:
     return cands[0] * (1.0 + 1e-12)
 
 
-def _allowed_lams(P: np.poly1d) -> tuple[str, str]:
+def _allowed_lams(P: np.poly1d) -> str:
     """A description of the lambda intervals where P(cosh 2 lam) >= 0."""
     roots = sorted(r.real for r in np.roots(np.trim_zeros(P.coeffs, "f")) if abs(r.imag) < 1e-9 and r.real > 1.0)
     edges = [1.0, *roots, math.inf]
     parts = []
-    for a, b in zip(edges[:-1], edges[1:]):
+    for a, b in itertools.pairwise(edges):
         mid = 0.5 * (a + b) if math.isfinite(b) else a + 1.0
         if P(mid) >= 0.0:
             la = 0.5 * math.acosh(a)
             lb = 0.5 * math.acosh(b) if math.isfinite(b) else math.inf
             parts.append(f"[{la:.6g}, {lb:.6g}]")
-    return (" or ".join(parts) or "none"), ""
+    return " or ".join(parts) or "none"

@@ -27,7 +27,7 @@ from .constants import internal_cubic
 from .hamiltonian import internal_energy
 from .params import Params
 
-__all__ = ["InternalMotion", "cubic_P", "P_roots", "allowed_interval", "t_of_y"]
+__all__ = ["InternalMotion", "P_roots", "allowed_interval", "cubic_P", "t_of_y"]
 
 Array = NDArray[np.float64]
 
@@ -97,7 +97,7 @@ def _piece_from_root(P: np.poly1d, root: float, other: float) -> float:
     return sgn * val
 
 
-def t_of_y(P: np.poly1d, I: float, y_a: float, y_b: float) -> float:  # noqa: E741
+def t_of_y(P: np.poly1d, I: float, y_a: float, y_b: float) -> float:
     """(I/2) int_{y_a}^{y_b} y dy / sqrt(P(y)) (eq70) for P > 0 inside; either end may be a
     simple root of P (a turning point), integrated exactly by a change of variable."""
     if y_b < y_a:
@@ -133,7 +133,9 @@ class InternalMotion:
     @classmethod
     def from_state(cls, params: Params, lam0: float, p_lam0: float, p_alpha: float, p_beta: float) -> InternalMotion:
         if not lam0 > 0.0:
-            raise ValueError(f"lam must be > 0 for the incompressible model (eq55 is singular at lam = 0), got {lam0!r}")
+            raise ValueError(
+                f"lam must be > 0 for the incompressible model (eq55 is singular at lam = 0), got {lam0!r}"
+            )
         c5sq = 2.0 * params.I * float(internal_energy(params, lam0, p_lam0, p_alpha, p_beta))
         if not math.isfinite(c5sq):
             raise ValueError(f"the internal energy is not finite at lam = {lam0!r}")
@@ -165,7 +167,7 @@ class InternalMotion:
         y_lo, y_hi = self.interval()
         if y_lo >= 1.0:
             return -math.inf, math.inf
-        P, I, y0 = self.P, self.params.I, self.y0  # noqa: E741
+        P, I, y0 = self.P, self.params.I, self.y0
         down = t_of_y(P, I, 1.0, y0)  # time to fall from y0 to 1 going straight down
         bounce = t_of_y(P, I, y0, y_hi) + t_of_y(P, I, 1.0, y_hi) if math.isfinite(y_hi) else math.inf
         if self._direction() < 0:
@@ -173,7 +175,7 @@ class InternalMotion:
         return -down, bounce
 
     def _rhs(self):  # type: ignore[no-untyped-def]
-        I = self.params.I  # noqa: E741
+        I = self.params.I
         s1, s2, s3 = self.params.sigma
         p_a, p_b = self.p_alpha, self.p_beta
         S2 = (p_a + p_b) ** 2 + s2
@@ -187,7 +189,9 @@ class InternalMotion:
             inv = 1.0 / (I * sh2 * sh2)
             return [
                 p_l / (I * c2),  # eq48
-                (p_l * p_l + s1) * sh2 / (I * c2 * c2) + S2 * ch / (4.0 * I * sh**3) + S3 * sh / (4.0 * I * ch**3),  # eq58
+                (p_l * p_l + s1) * sh2 / (I * c2 * c2)
+                + S2 * ch / (4.0 * I * sh**3)
+                + S3 * sh / (4.0 * I * ch**3),  # eq58
                 (c2 * p_a + p_b) * inv,  # eq49
                 (p_a + c2 * p_b) * inv,  # eq48
             ]

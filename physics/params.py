@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields, replace
 
-__all__ = ["Params", "State", "MODELS", "check_model"]
+__all__ = ["MODELS", "Params", "State", "check_model"]
 
 MODELS = ("incompressible", "gyroscope")
 
@@ -48,7 +48,7 @@ class Params:
 
     m: float = 1.0
     R: float = 1.0
-    I: float = 1.0  # noqa: E741 - the paper's symbol
+    I: float = 1.0
     kappa: tuple[float, float, float] = (0.0, 0.0, 0.0)
     sigma: tuple[float, float, float] = (0.0, 0.0, 0.0)
 

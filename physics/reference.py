@@ -22,7 +22,7 @@ from scipy.integrate import solve_ivp
 
 from .params import Params, State, check_model
 
-__all__ = ["rhs_eq56", "state_vector", "integrate_eq56", "integrate_monopole"]
+__all__ = ["integrate_eq56", "integrate_monopole", "rhs_eq56", "state_vector"]
 
 Array = NDArray[np.float64]
 
@@ -32,8 +32,18 @@ def state_vector(state: State, model: str) -> Array:
     if check_model(model) == "gyroscope":
         return np.array([state.u, state.v, state.alpha, state.p_u, state.p_v, state.p_alpha])
     return np.array(
-        [state.u, state.v, state.alpha, state.beta, state.lam,
-         state.p_u, state.p_v, state.p_alpha, state.p_beta, state.p_lam]
+        [
+            state.u,
+            state.v,
+            state.alpha,
+            state.beta,
+            state.lam,
+            state.p_u,
+            state.p_v,
+            state.p_alpha,
+            state.p_beta,
+            state.p_lam,
+        ]
     )
 
 
@@ -41,7 +51,7 @@ def rhs_eq56(params: Params, model: str = "incompressible") -> Callable[[float, 
     """dy/dt of eq56 for eq55 (incompressible, y = (u, v, alpha, beta, lam, p_u, p_v,
     p_alpha, p_beta, p_lam)) or eq74 (gyroscope, y = (u, v, alpha, p_u, p_v, p_alpha))."""
     check_model(model)
-    m, R, I = params.m, params.R, params.I  # noqa: E741
+    m, R, I = params.m, params.R, params.I
     mR2 = m * R * R
     k1, k2, k3 = params.kappa
     s1, s2, s3 = params.sigma
@@ -131,8 +141,8 @@ def integrate_monopole(
 ) -> Array:
     """Chart-free translational motion (physics notes), positions n(t) = X / R, (len(times), 3):
 
-        m R^2 n'' = -m R^2 |n'|^2 n - p_alpha (n x n') - V'(z) (e_z - z n),
-        V(z) = (k1 + 2 k2 z + k3 z^2) / (2 m R^2 (1 - z^2)),  z = n . e_z = cos u.
+    m R^2 n'' = -m R^2 |n'|^2 n - p_alpha (n x n') - V'(z) (e_z - z n),
+    V(z) = (k1 + 2 k2 z + k3 z^2) / (2 m R^2 (1 - z^2)),  z = n . e_z = cos u.
     """
     mR2 = params.mR2
     k1, k2, k3 = params.kappa

@@ -23,7 +23,7 @@ from .reference import integrate_eq56
 from .trajectory import Trajectory
 from .translation import TranslationalMotion
 
-__all__ = ["simulate", "check_times"]
+__all__ = ["check_times", "simulate"]
 
 Array = NDArray[np.float64]
 
@@ -63,7 +63,9 @@ def simulate(
     if not (1e-15 <= rtol <= 1e-3):
         raise ValueError(f"rtol must lie in [1e-15, 1e-3], got {rtol!r}")
     if model == "incompressible" and not state.lam > 0.0:
-        raise ValueError(f"lam must be > 0 for the incompressible model (eq55 is singular at lam = 0), got {state.lam!r}")
+        raise ValueError(
+            f"lam must be > 0 for the incompressible model (eq55 is singular at lam = 0), got {state.lam!r}"
+        )
     e_tr = translational_energy(params, state.u, state.p_u, state.p_v, state.p_alpha)
     if not np.isfinite(e_tr):
         raise ValueError(
@@ -200,11 +202,31 @@ def _falls_into_pole_A3(params: Params, state: State, t: Array, model: str) -> T
     n = ts_safe.size
     zeros = np.zeros(n)
     if model == "gyroscope":
-        cols = dict(u=y[:, 0], v=y[:, 1], alpha=y[:, 2], beta=zeros, lam=zeros, p_u=y[:, 3], p_v=y[:, 4],
-                    p_alpha=y[:, 5], p_beta=zeros, p_lam=zeros)
+        cols = dict(
+            u=y[:, 0],
+            v=y[:, 1],
+            alpha=y[:, 2],
+            beta=zeros,
+            lam=zeros,
+            p_u=y[:, 3],
+            p_v=y[:, 4],
+            p_alpha=y[:, 5],
+            p_beta=zeros,
+            p_lam=zeros,
+        )
     else:
-        cols = dict(u=y[:, 0], v=y[:, 1], alpha=y[:, 2], beta=y[:, 3], lam=y[:, 4], p_u=y[:, 5], p_v=y[:, 6],
-                    p_alpha=y[:, 7], p_beta=y[:, 8], p_lam=y[:, 9])
+        cols = dict(
+            u=y[:, 0],
+            v=y[:, 1],
+            alpha=y[:, 2],
+            beta=y[:, 3],
+            lam=y[:, 4],
+            p_u=y[:, 5],
+            p_v=y[:, 6],
+            p_alpha=y[:, 7],
+            p_beta=y[:, 8],
+            p_lam=y[:, 9],
+        )
     traj = Trajectory(t=ts_safe, params=params, model=model, method="DOP853 on eq56 (A3 <= 0)", **cols)
     if n == t.size:
         return traj

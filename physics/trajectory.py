@@ -11,7 +11,7 @@ from .frames import position as _position
 from .hamiltonian import internal_energy, translational_energy
 from .params import Params
 
-__all__ = ["Trajectory", "COLUMNS"]
+__all__ = ["COLUMNS", "Trajectory"]
 
 Array = NDArray[np.float64]
 
@@ -61,8 +61,9 @@ class Trajectory:
     @property
     def energy(self) -> Array:
         """H along the trajectory (eq55 or eq74)."""
-        e_tr = translational_energy(self.params, self.u, self.p_u, self.p_v[0] if len(self) else 0.0,
-                                    self.p_alpha[0] if len(self) else 0.0)
+        e_tr = translational_energy(
+            self.params, self.u, self.p_u, self.p_v[0] if len(self) else 0.0, self.p_alpha[0] if len(self) else 0.0
+        )
         if not len(self):
             return np.empty(0)
         e_int = internal_energy(self.params, self.lam, self.p_lam, self.p_alpha[0], self.p_beta[0], self.model)

@@ -30,7 +30,7 @@ from .constants import translational_quadratic
 from .hamiltonian import barrier_W, pole_numerators
 from .params import Params
 
-__all__ = ["TranslationalMotion", "x_of_t", "elementary_F"]
+__all__ = ["TranslationalMotion", "elementary_F", "x_of_t"]
 
 Array = NDArray[np.float64]
 
@@ -98,7 +98,9 @@ class TranslationalMotion:
     north: _Pole
 
     @classmethod
-    def from_state(cls, params: Params, u0: float, v0: float, p_u0: float, p_v: float, p_alpha: float) -> TranslationalMotion:
+    def from_state(
+        cls, params: Params, u0: float, v0: float, p_u0: float, p_v: float, p_alpha: float
+    ) -> TranslationalMotion:
         """Constants of the closed form from the state at t = 0."""
         mR2 = params.mR2
         opx0 = 2.0 * math.sin(0.5 * u0) ** 2
@@ -110,7 +112,9 @@ class TranslationalMotion:
         C1sq = p_u0**2 + w0
         A1, A2, A3 = translational_quadratic(C1sq, p_v, p_alpha, params)
         if not A3 > 0.0:
-            raise ValueError(f"A3 = C1^2 + p_alpha^2 + kappa3 must be > 0 for a bounded translational motion, got {A3!r}")
+            raise ValueError(
+                f"A3 = C1^2 + p_alpha^2 + kappa3 must be > 0 for a bounded translational motion, got {A3!r}"
+            )
         omega = math.sqrt(A3) / mR2
         x_c = A2 / A3
         xdot0 = math.sin(u0) * p_u0 / mR2
@@ -213,6 +217,32 @@ class TranslationalMotion:
         with np.errstate(divide="ignore", invalid="ignore"):
             direct = self.params.mR2 * xd / sin_u
         return np.where(sin_u > 1e-7, direct, limit)
+
+    # -- parametric forms (eq69 / eq79, eq71 / eq80, eq72 / eq81) --------------------------
+    def theta_of_x(self, x: ArrayLike, branch: int = 1) -> Array:
+        """Phase theta of x on a branch: +1 ascending (theta in [-pi/2, pi/2]), -1
+        descending (theta in [pi/2, 3 pi/2])."""
+        if branch not in (1, -1):
+            raise ValueError(f"branch must be +1 or -1, got {branch!r}")
+        x = np.asarray(x, dtype=float)
+        lo, hi = self.x_c - self.A, self.x_c + self.A
+        if np.any(x < lo - 1e-12) or np.any(x > hi + 1e-12):
+            raise ValueError(f"x must lie in the orbit's range [{lo:.12g}, {hi:.12g}]")
+        s = np.arcsin(np.clip((x - self.x_c) / self.A, -1.0, 1.0)) if self.A > 0 else np.zeros_like(x)
+        return s if branch == 1 else np.pi - s
+
+    def t_of_x(self, x: ArrayLike, branch: int = 1) -> Array:
+        """t(x) = m R^2 int dx / sqrt(A1 + 2 A2 x - A3 x^2) (eq69, eq79), the time (from this
+        state's t = 0) at which the branch passes x, within one period."""
+        return (self.theta_of_x(x, branch) - self.theta0) / self.omega
+
+    def v_of_x(self, x: ArrayLike, branch: int = 1) -> Array:
+        """v(x) on a branch (eq71, eq80), continuous along it."""
+        return self.angles(self.t_of_x(x, branch))[0]
+
+    def alpha_tr_of_x(self, x: ArrayLike, branch: int = 1) -> Array:
+        """The translational part of alpha(x) on a branch (first integral of eq72 / eq81)."""
+        return self.angles(self.t_of_x(x, branch))[1]
 
     # -- where the closed form stops ---------------------------------------------------
     def singular_times(self) -> tuple[float, float, str]:

@@ -1,0 +1,1 @@
+"""geodetics.app: everything that draws or serves (viser viewer, command line)."""
