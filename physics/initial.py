@@ -42,8 +42,8 @@ class Feasibility:
         if self.ok:
             return f"{self.condition} holds ({self.quantity} = {self.value:.6g})"
         return (
-            f"no real motion: {self.condition} fails ({self.quantity} = {self.value:.6g}; "
-            f"it needs {self.quantity} >= {self.minimum:.6g} with the other constants unchanged)"
+            f"no real motion: {self.condition} fails ({self.quantity} = {self.value:.8g}; "
+            f"it needs {self.quantity} >= {self.minimum:.8g} with the other constants unchanged)"
         )
 
     def raise_if_infeasible(self) -> None:

@@ -102,8 +102,9 @@ def simulate(
     if len(traj) < t.size:
         late = t.max() >= t_hi
         t_sing, kind, reason = (t_hi, kind_hi, reason_hi) if late else (t_lo, kind_lo, reason_lo)
+        side = "before" if late else "after"
         raise SingularMotion(
-            f"{reason} at t = {t_sing:.12g}; {len(traj)} of {t.size} samples lie before it",
+            f"{reason} at t = {t_sing:.12g}; {len(traj)} of {t.size} samples lie {side} it",
             t=t_sing,
             kind=kind,
             trajectory=traj,
