@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 import physics as ph
 from physics.translation import TranslationalMotion
 
-from .geometry import body_axes, great_circle
+from .geometry import body_axes, great_circle, time_colors
 from .setup import Setup
 
 __all__ = ["Motion", "Pose", "compute_motion", "ghost_state"]
@@ -51,6 +51,11 @@ class Motion:
     a2: Array
     ghost_a1: Array | None
     ghost_a2: Array | None
+    constants: ph.Constants
+    trail_segments: Array  # (N - 1, 2, 3) float32, lifted a little above the sphere
+    trail_colors: NDArray[np.uint8]  # (N - 1, 2, 3), coloured by time
+    ghost_segments: Array | None
+    ghost_colors: NDArray[np.uint8] | None
 
     @property
     def t0(self) -> float:
@@ -129,4 +134,20 @@ def compute_motion(setup: Setup, samples: int = 1500) -> Motion:
     g1 = g2 = None
     if ghost is not None:
         g1, g2, _ = body_axes(ghost.u, ghost.v, ghost.alpha)
-    return Motion(setup, traj, ghost, singular, period, tm.x_range, reference_v, a1, a2, g1, g2)
+    segs, cols = _segments(traj.position, time_colors(traj.t, traj.t[0], traj.t[-1]))
+    gsegs = gcols = None
+    if ghost is not None:
+        gsegs, gcols = _segments(ghost.position, np.broadcast_to(np.array(GHOST_COLOR, np.uint8), ghost.position.shape))
+    return Motion(setup, traj, ghost, singular, period, tm.x_range, reference_v, a1, a2, g1, g2, c,
+                  segs, cols, gsegs, gcols)
+
+
+GHOST_COLOR = (85, 90, 110)
+#: trails are drawn this fraction of R above the surface
+TRAIL_LIFT = 0.002
+
+
+def _segments(points: Array, colors: NDArray[np.uint8]) -> tuple[Array, NDArray[np.uint8]]:
+    """Polyline through ``points`` as (N - 1, 2, 3) float32 segments with per-vertex colours."""
+    p = (points * (1.0 + TRAIL_LIFT)).astype(np.float32)
+    return np.stack([p[:-1], p[1:]], axis=1), np.stack([colors[:-1], colors[1:]], axis=1).astype(np.uint8)

@@ -20,9 +20,7 @@ import numpy as np
 import viser
 import viser.uplot
 
-import physics as ph
-
-from .geometry import disc_mesh, graticule, material_points_local, quat_from_matrix, sphere_mesh, time_colors
+from .geometry import disc_mesh, graticule, material_points_local, quat_from_matrix, sphere_mesh
 from .presets import Preset, list_presets, load_preset
 from .scene_data import Motion, compute_motion
 from .setup import FIELD_RANGES, Setup, check_value
@@ -32,7 +30,7 @@ __all__ = ["CONTROLS", "SAMPLES", "Session"]
 #: samples per computed motion
 SAMPLES = 1500
 #: trail chunk size in samples (only the live chunk is resent each frame)
-CHUNK = 40
+CHUNK = 24
 #: the body is drawn this fraction of R above the surface
 LIFT = 0.004
 
@@ -78,6 +76,7 @@ class Session:
         self._pending_since: float | None = None
         self._lock = threading.Lock()
         self._stop = threading.Event()
+        self._wake = threading.Event()  # set by a control change: draw the next frame now
         self.frames = 0
         self.latencies: deque[float] = deque(maxlen=1000)  # control change -> first new frame [s]
         self.errors: deque[str] = deque(maxlen=50)
@@ -94,6 +93,7 @@ class Session:
         self.trail_length = 2.0 * self.motion.period
         self.show_ghost = True
         self.show_reference = True
+        self._last: dict[tuple[int, str], Any] = {}
         self._trail = _Trail()
         self._ghost_trail = _Trail()
         self._new_motion_at: float | None = None
@@ -109,6 +109,7 @@ class Session:
 
     def stop(self, timeout: float = 2.0) -> None:
         self._stop.set()
+        self._wake.set()
         if self._thread.is_alive() and threading.current_thread() is not self._thread:
             self._thread.join(timeout)
 
@@ -122,6 +123,7 @@ class Session:
             self._pending[key] = value
             if self._pending_since is None:
                 self._pending_since = time.perf_counter()
+        self._wake.set()
 
     def _recorder(self, key: str):  # type: ignore[no-untyped-def]
         def cb(event: viser.GuiEvent) -> None:
@@ -286,22 +288,27 @@ class Session:
 
     # -- the loop ------------------------------------------------------------------------
     def _loop(self) -> None:
-        dt = 1.0 / self.fps
-        next_t = time.perf_counter()
+        period = 1.0 / self.fps
+        next_t = last = time.perf_counter()
         while not self._stop.is_set():
+            now = time.perf_counter()
             try:
-                self._tick(dt)
+                self._tick(min(now - last, 0.1))  # playback follows the wall clock
             except Exception as err:  # a control value must never kill the session
                 self.errors.append("".join(traceback.format_exception_only(err)).strip())
                 self._set_status(f"**Problem:** internal error, last valid motion kept: {err}")
-            next_t += dt
+            last = now
+            next_t += period
             delay = next_t - time.perf_counter()
-            if delay < -dt:  # fell behind: do not try to catch up
+            if delay < -period:  # fell behind: do not try to catch up
                 next_t = time.perf_counter()
                 delay = 0.0
-            self._stop.wait(max(delay, 0.001))
+            if self._wake.wait(max(delay, 0.001)):  # a change came in: handle it without waiting
+                self._wake.clear()
+                next_t = time.perf_counter()
 
     def _tick(self, dt: float) -> None:
+        """One frame: apply the recorded changes, advance playback by dt (seconds), draw."""
         with self._lock:
             changes, self._pending = self._pending, {}
             since, self._pending_since = self._pending_since, None
@@ -459,7 +466,7 @@ class Session:
         e0 = e[0]
         drift = (e - e0) / (abs(e0) if e0 != 0 else 1.0)
         self.gui_plot_energy.data = (tr.t[::k], drift[::k])
-        c = ph.constants(*m.setup.build(), m.setup.model)
+        c = m.constants
         lo, hi = m.x_range
         self.gui_orbit.content = (
             f"**Orbit** x ∈ [{lo:.4f}, {hi:.4f}] (u ∈ [{math.degrees(math.acos(-lo)):.2f}°, "
@@ -482,82 +489,84 @@ class Session:
         )
 
     # -- drawing -------------------------------------------------------------------------
+    def _set(self, handle: Any, prop: str, value: Any) -> None:
+        """Assign a handle property only when it changed (nothing is sent while paused)."""
+        key = (id(handle), prop)
+        old = self._last.get(key)
+        if old is not None and np.array_equal(old, value):
+            return
+        self._last[key] = value
+        setattr(handle, prop, value)
+
     def _draw(self) -> None:
         m = self.motion
         pose = m.pose(self.t_play)
         R = m.setup.R
         eps = self.eps * R
+        z = -0.002 * R  # local z is -n: lift the spokes just above the disc
         with self.client.atomic():
-            self.h_body.position = pose.position * (1.0 + LIFT)
-            self.h_body.wxyz = quat_from_matrix(np.stack([pose.a1, pose.a2, pose.a3], axis=1))
-            self.h_disc.scale = (eps * math.exp(pose.lam), eps * math.exp(-pose.lam), 1.0)
+            self._set(self.h_body, "position", pose.position * (1.0 + LIFT))
+            self._set(self.h_body, "wxyz", quat_from_matrix(np.stack([pose.a1, pose.a2, pose.a3], axis=1)))
+            self._set(self.h_disc, "scale", (eps * math.exp(pose.lam), eps * math.exp(-pose.lam), 1.0))
             ends = material_points_local(pose.beta, pose.lam, eps, np.array([0.0, 0.5 * math.pi]))
-            z = -0.002 * R  # local z is -n: lift the spokes just above the disc
-            spokes = np.zeros((2, 2, 3))
+            spokes = np.zeros((2, 2, 3), dtype=np.float32)
             spokes[:, 0, :2], spokes[:, 1, :2] = -ends, ends
             spokes[:, :, 2] = z
-            self.h_spokes.points = spokes.astype(np.float32)
+            self._set(self.h_spokes, "points", spokes)
             ghost_on = self.show_ghost and m.ghost is not None
-            self.h_ghost.visible = ghost_on
+            self._set(self.h_ghost, "visible", ghost_on)
             if ghost_on:
                 g = m.pose(self.t_play, ghost=True)
-                self.h_ghost.position = g.position * (1.0 + LIFT)
-                self.h_ghost.wxyz = quat_from_matrix(np.stack([g.a1, g.a2, g.a3], axis=1))
-                self.h_ghost_disc.scale = (0.8 * eps, 0.8 * eps, 1.0)
-                self.h_ghost_spoke.points = np.array([[[-0.8 * eps, 0, z], [0.8 * eps, 0, z]]], dtype=np.float32)
-            self._draw_trail(self._trail, m.traj.position, m.traj.t, pose.index, "/trail", None)
-            if ghost_on:
-                self._draw_trail(
-                    self._ghost_trail, m.ghost.position, m.ghost.t, pose.index, "/ghost_trail", (85, 90, 110)
-                )
+                self._set(self.h_ghost, "position", g.position * (1.0 + LIFT))
+                self._set(self.h_ghost, "wxyz", quat_from_matrix(np.stack([g.a1, g.a2, g.a3], axis=1)))
+                self._set(self.h_ghost_disc, "scale", (0.8 * eps, 0.8 * eps, 1.0))
+                spoke = np.array([[[-0.8 * eps, 0, z], [0.8 * eps, 0, z]]], dtype=np.float32)
+                self._set(self.h_ghost_spoke, "points", spoke)
+            self._draw_trail(self._trail, m.trail_segments, m.trail_colors, pose.index, "/trail")
+            if ghost_on and m.ghost_segments is not None:
+                self._draw_trail(self._ghost_trail, m.ghost_segments, m.ghost_colors, pose.index, "/ghost_trail")
             elif self._ghost_trail.handles:
                 self._clear_trail(self._ghost_trail)
             if self.frames % 3 == 0:
-                self.gui_time.value = round(self.t_play, 3)
+                self._set(self.gui_time, "value", round(self.t_play, 3))
                 self._draw_readouts(pose)
         self.frames += 1
         if self._new_motion_at is not None:
             self.latencies.append(time.perf_counter() - self._new_motion_at)
             self._new_motion_at = None
 
-    def _draw_trail(
-        self, trail: _Trail, pos: np.ndarray, t: np.ndarray, i: int, root: str, color: tuple[int, int, int] | None
-    ) -> None:
-        """Chunks [s // CHUNK, i // CHUNK] of the polyline through samples s..i, s = i - K."""
+    def _draw_trail(self, trail: _Trail, segs: np.ndarray, cols: np.ndarray, i: int, root: str) -> None:
+        """The polyline through samples i - K .. i in chunks of CHUNK segments. A chunk has a
+        fixed size and fixed colours; segments ahead of the head i collapse onto it, so that
+        a growing chunk only resends its points (and only the live chunk changes)."""
         m = self.motion
         n_keep = int(self.trail_length / max((m.t1 - m.t0) / (len(m.traj) - 1), 1e-12))
-        if n_keep < 1:
+        if n_keep < 1 or i < 1:
             if trail.handles:
                 self._clear_trail(trail)
             return
-        s = max(0, i - n_keep)
-        want = range(s // CHUNK, i // CHUNK + 1)
+        first = max(0, i - n_keep) // CHUNK
+        last = (i - 1) // CHUNK  # segment k joins samples k and k + 1; segments < i are drawn
         for j in list(trail.handles):
-            if j not in want:
+            if not first <= j <= last:
                 trail.handles.pop(j).remove()
                 trail.filled.pop(j, None)
-        lifted = pos * (1.0 + LIFT / 2)
-        for j in want:
-            a, b = j * CHUNK, min((j + 1) * CHUNK, i) + 1  # samples a .. b-1 (one overlap with the next chunk)
-            if b - a < 2:
+        for j in range(first, last + 1):
+            a, b = j * CHUNK, min((j + 1) * CHUNK, len(segs))
+            head = min(i, b)  # segments a .. head - 1 are real
+            if trail.filled.get(j) == head:
                 continue
-            if trail.filled.get(j) == b:
-                continue
-            seg = np.stack([lifted[a : b - 1], lifted[a + 1 : b]], axis=1).astype(np.float32)
-            if color is None:
-                c = time_colors(t[a:b], m.t0, m.t1)
-                cols = np.stack([c[:-1], c[1:]], axis=1)
-            else:
-                cols = np.broadcast_to(np.array(color, dtype=np.uint8), seg.shape).copy()
+            pts = segs[a:b].copy()
+            if head < b:
+                pts[head - a :] = segs[head - 1, 1]  # collapse the segments ahead of the head
             h = trail.handles.get(j)
             if h is None:
                 trail.handles[j] = self.client.scene.add_line_segments(
-                    f"{root}/c{j}", seg, cols, thickness=0.014 * m.setup.R
+                    f"{root}/c{j}", pts, cols[a:b], thickness=0.014 * m.setup.R
                 )
             else:
-                h.points = seg
-                h.colors = cols
-            trail.filled[j] = b
+                h.points = pts
+            trail.filled[j] = head
 
     def _clear_trail(self, trail: _Trail) -> None:
         for h in trail.handles.values():

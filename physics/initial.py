@@ -51,36 +51,43 @@ class Feasibility:
             raise ValueError(self.message)
 
 
-def _minimize_on(f, a: float, b: float, n: int = 401) -> float:  # type: ignore[no-untyped-def]
-    """Global minimum of a smooth f on (a, b): a grid, then a bounded refinement."""
+def _minimize_on(f, a: float, b: float, n: int = 801) -> float:  # type: ignore[no-untyped-def]
+    """Global minimum of a smooth f (vectorised over numpy arrays) on the open interval
+    (a, b): a grid, then a bounded refinement around the best grid point."""
     grid = np.linspace(a, b, n)[1:-1]
-    vals = np.array([f(g) for g in grid])
+    vals = np.asarray(f(grid), dtype=float)
     i = int(np.argmin(vals))
     lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
-    if hi > lo:
-        res = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
-        return float(min(vals[i], res.fun))
-    return float(vals[i])
+    res = minimize_scalar(lambda z: float(f(np.array([z]))[0]), bounds=(lo, hi), method="bounded",
+                          options={"xatol": 1e-13})
+    return float(min(vals[i], res.fun))
+
+
+def _quadratic_max(A1: float, A2: float, A3: float) -> float:
+    """max of Q(x) = A1 + 2 A2 x - A3 x^2 over [-1, 1] (exact)."""
+    cands = [-1.0, 1.0]
+    if A3 > 0.0:
+        cands.append(min(1.0, max(-1.0, A2 / A3)))
+    return max(A1 + 2.0 * A2 * x - A3 * x * x for x in cands)
 
 
 def translational_feasibility(params: Params, C1sq: float, p_v: float, p_alpha: float) -> Feasibility:
     """A1 + 2 A2 x - A3 x^2 >= 0 for some x in [-1, 1] (eq69); minimum C1^2 = min W."""
+    A1, A2, A3 = translational_quadratic(C1sq, p_v, p_alpha, params)
+    ok = _quadratic_max(A1, A2, A3) >= 0.0
     n_north, n_south = pole_numerators(params, p_v, p_alpha)
     if n_north < 0.0 or n_south < 0.0:
         c1_min = -math.inf  # an attractive pole: W -> -inf there
     else:
 
-        def W(x: float) -> float:
-            return float(barrier_W(params, 1.0 + x, 1.0 - x, p_v, p_alpha))
+        def W(x: np.ndarray) -> np.ndarray:
+            return np.asarray(barrier_W(params, 1.0 + x, 1.0 - x, p_v, p_alpha))
 
         c1_min = _minimize_on(W, -1.0, 1.0)
         # the ends: with N = 0 at a pole, W stays finite there
         for x, n in ((-1.0, n_north), (1.0, n_south)):
             if n == 0.0:
                 c1_min = min(c1_min, float(barrier_W(params, 1.0 + x, 1.0 - x, p_v, p_alpha)))
-    A1, A2, A3 = translational_quadratic(C1sq, p_v, p_alpha, params)
-    xs = np.linspace(-1.0, 1.0, 2001)
-    ok = bool(np.max(A1 + 2 * A2 * xs - A3 * xs**2) >= 0.0) or C1sq >= c1_min
     return Feasibility(ok, "A1 + 2 A2 x - A3 x^2 >= 0 somewhere on [-1, 1] (eq69)", "C1^2", C1sq, c1_min)
 
 
@@ -94,7 +101,7 @@ def internal_feasibility(params: Params, C5sq: float, p_alpha: float, p_beta: fl
         c5_min = -math.inf
     else:
 
-        def g(w: float) -> float:  # y = 1 + w / (1 - w), w in (0, 1) covers y in (1, inf)
+        def g(w: np.ndarray) -> np.ndarray:  # y = 1 + w / (1 - w), w in (0, 1) covers y in (1, inf)
             y = 1.0 + w / (1.0 - w)
             return (b1 * y * y + b * y - s1) / (y**3 - y)
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -53,12 +54,14 @@ class Trajectory:
         """The paper's x = -cos u."""
         return -np.cos(self.u)
 
-    @property
+    @cached_property
     def position(self) -> Array:
-        """Point X on the sphere of radius R (eq05), shape (len(t), 3)."""
-        return _position(self.u, self.v, self.params.R)
+        """Point X on the sphere of radius R (eq05), shape (len(t), 3) (computed once)."""
+        pos = _position(self.u, self.v, self.params.R)
+        pos.setflags(write=False)
+        return pos
 
-    @property
+    @cached_property
     def energy(self) -> Array:
         """H along the trajectory (eq55 or eq74)."""
         e_tr = translational_energy(
@@ -67,11 +70,13 @@ class Trajectory:
         if not len(self):
             return np.empty(0)
         e_int = internal_energy(self.params, self.lam, self.p_lam, self.p_alpha[0], self.p_beta[0], self.model)
-        return np.asarray(e_tr + e_int, dtype=float)
+        e = np.asarray(e_tr + e_int, dtype=float)
+        e.setflags(write=False)
+        return e
 
     def head(self, n: int) -> Trajectory:
         """The first ``n`` samples."""
-        values = {f.name: getattr(self, f.name) for f in fields(self)}
+        values = {f.name: getattr(self, f.name) for f in fields(self) if f.init}
         for name in COLUMNS:
             values[name] = values[name][:n]
         return Trajectory(**values)
