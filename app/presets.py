@@ -4,7 +4,8 @@ viewer, the command line and the tests share.
 A preset file has top-level ``title``, ``explanation`` and ``model``, and tables
 ``[constants]`` (C1, C2, C3 or split, C4, kappa1..3, sigma1..3, lam0, m, R, I),
 ``[start]`` (phase_deg, v0_deg, alpha0_deg, beta0_deg: where on the orbit at t = 0) and
-``[window]`` (t_start, periods: the time span shown). Angles in degrees.
+``[window]`` (t_start, periods: the time span shown) and optionally ``[display]``
+(body_size: the drawn radius eps of the body as a fraction of R). Angles in degrees.
 """
 
 from __future__ import annotations
@@ -39,7 +40,11 @@ _CONSTANTS = {
 }
 _START = {"phase_deg": "phase", "v0_deg": "v0", "alpha0_deg": "alpha0", "beta0_deg": "beta0"}
 _WINDOW = {"t_start", "periods"}
-_TOP = {"title", "explanation", "model", "constants", "start", "window"}
+_DISPLAY = {"body_size"}
+_TOP = {"title", "explanation", "model", "constants", "start", "window", "display"}
+#: default drawn body radius (fraction of R) and its allowed range
+BODY_SIZE = 0.12
+BODY_SIZE_RANGE = (0.01, 0.3)
 
 
 class PresetError(ValueError):
@@ -53,6 +58,7 @@ class Preset:
     explanation: str
     setup: Setup
     path: Path
+    body_size: float = BODY_SIZE
 
 
 def _num(path: Path, key: str, value: object) -> float:
@@ -90,7 +96,13 @@ def load_preset(name_or_path: str | Path) -> Preset:
     if model not in ("gyroscope", "incompressible"):
         raise PresetError(f"{path}: key 'model' must be 'gyroscope' or 'incompressible', got {model!r}")
     values: dict[str, object] = {"model": model}
-    for table, allowed in (("constants", _CONSTANTS), ("start", set(_START)), ("window", _WINDOW)):
+    display: dict[str, float] = {}
+    for table, allowed in (
+        ("constants", _CONSTANTS),
+        ("start", set(_START)),
+        ("window", _WINDOW),
+        ("display", _DISPLAY),
+    ):
         section = data.get(table, {})
         if not isinstance(section, dict):
             raise PresetError(f"{path}: '{table}' must be a table")
@@ -100,6 +112,11 @@ def load_preset(name_or_path: str | Path) -> Preset:
             x = _num(path, f"{table}.{key}", value)
             if table == "start":
                 values[_START[key]] = math.radians(x)
+            elif table == "display":
+                lo, hi = BODY_SIZE_RANGE
+                if not lo <= x <= hi:
+                    raise PresetError(f"{path}: key 'display.{key}' must lie in [{lo:g}, {hi:g}], got {x!r}")
+                display[key] = x
             else:
                 values[key] = x
     if model == "gyroscope" and "split" in values and "C3" in values:
@@ -115,7 +132,14 @@ def load_preset(name_or_path: str | Path) -> Preset:
             setup = setup.with_(split=split)
     except ValueError as err:
         raise PresetError(f"{path}: {err}") from None
-    return Preset(name=path.stem, title=data["title"], explanation=data["explanation"].strip(), setup=setup, path=path)
+    return Preset(
+        name=path.stem,
+        title=data["title"],
+        explanation=data["explanation"].strip(),
+        setup=setup,
+        path=path,
+        body_size=display.get("body_size", BODY_SIZE),
+    )
 
 
 def list_presets() -> list[str]:
@@ -124,7 +148,7 @@ def list_presets() -> list[str]:
     return sorted(names, key=lambda n: (n != "paper", n))
 
 
-def preset_to_toml(setup: Setup, title: str, explanation: str) -> str:
+def preset_to_toml(setup: Setup, title: str, explanation: str, body_size: float = BODY_SIZE) -> str:
     """A preset file for ``setup`` (loads back with :func:`load_preset`)."""
     c = {
         k: getattr(setup, k)
@@ -161,6 +185,9 @@ def preset_to_toml(setup: Setup, title: str, explanation: str) -> str:
         "[window]",
         f"t_start = {setup.t_start!r}",
         f"periods = {setup.periods!r}",
+        "",
+        "[display]",
+        f"body_size = {body_size!r}",
         "",
     ]
     return "\n".join(lines)

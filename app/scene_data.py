@@ -56,6 +56,7 @@ class Motion:
     trail_colors: NDArray[np.uint8]  # (N - 1, 2, 3), coloured by time
     ghost_segments: Array | None
     ghost_colors: NDArray[np.uint8] | None
+    note: str = ""
 
     @property
     def t0(self) -> float:
@@ -110,7 +111,14 @@ def compute_motion(setup: Setup, samples: int = 1500) -> Motion:
     A motion that runs into a singularity keeps the samples before it (``singular`` set);
     with fewer than two such samples it is an error.
     """
-    params, state = setup.build()
+    params, state = setup.build(lam0_nearest=True)
+    note = ""
+    if setup.model == "incompressible" and state.lam != setup.lam0:
+        note = (
+            f"λ0 = {setup.lam0:.4g} is not reachable with these constants (P(cosh 2λ0) < 0, eq70); "
+            f"starting from the nearest turning point λ0 = {state.lam:.4g}"
+        )
+        setup = setup.with_(lam0=state.lam)
     c = ph.constants(params, state, setup.model)
     period = 2 * math.pi * params.mR2 / math.sqrt(c.A3)
     t = setup.t_start + np.linspace(0.0, setup.periods * period, samples)
@@ -138,8 +146,9 @@ def compute_motion(setup: Setup, samples: int = 1500) -> Motion:
     gsegs = gcols = None
     if ghost is not None:
         gsegs, gcols = _segments(ghost.position, np.broadcast_to(np.array(GHOST_COLOR, np.uint8), ghost.position.shape))
-    return Motion(setup, traj, ghost, singular, period, tm.x_range, reference_v, a1, a2, g1, g2, c,
-                  segs, cols, gsegs, gcols)
+    return Motion(
+        setup, traj, ghost, singular, period, tm.x_range, reference_v, a1, a2, g1, g2, c, segs, cols, gsegs, gcols, note
+    )
 
 
 GHOST_COLOR = (85, 90, 110)

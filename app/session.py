@@ -21,7 +21,7 @@ import viser
 import viser.uplot
 
 from .geometry import disc_mesh, graticule, material_points_local, quat_from_matrix, sphere_mesh
-from .presets import Preset, list_presets, load_preset
+from .presets import BODY_SIZE_RANGE, Preset, list_presets, load_preset
 from .scene_data import Motion, compute_motion
 from .setup import FIELD_RANGES, Setup, check_value
 
@@ -55,15 +55,19 @@ CONTROLS: dict[str, tuple[str, float]] = {
 #: controls that only the incompressible model uses (disabled for the gyroscope)
 INCOMPRESSIBLE_ONLY = ("C4", "sigma1", "sigma2", "sigma3", "lam0")
 
-DISPLAY_RANGES = {"eps": (0.01, 0.3), "trail": (0.0, 50.0), "speed": (0.0, 5.0)}
+DISPLAY_RANGES = {"eps": BODY_SIZE_RANGE, "trail": (0.0, 50.0), "speed": (0.0, 5.0)}
 
 
 @dataclass
 class _Trail:
-    """Handles of the trail chunks currently shown, by chunk index."""
+    """A ring of reusable line-segment handles (slots) showing the trail's chunks: chunk j
+    lives in slot j % len(slots); a slot is reassigned (points, colours) rather than
+    removed and re-added when the window moves on."""
 
-    handles: dict[int, Any] = field(default_factory=dict)
-    filled: dict[int, int] = field(default_factory=dict)
+    handles: dict[int, Any] = field(default_factory=dict)  # slot -> handle
+    owner: dict[int, int] = field(default_factory=dict)  # slot -> chunk index shown (-1: hidden)
+    filled: dict[int, int] = field(default_factory=dict)  # slot -> head sample drawn
+    n_slots: int = 0
 
 
 class Session:
@@ -89,11 +93,12 @@ class Session:
         self.t_play = self.motion.t0
         self.playing = True
         self.speed = 1.0
-        self.eps = 0.12
+        self.eps = self.preset.body_size
         self.trail_length = 2.0 * self.motion.period
         self.show_ghost = True
         self.show_reference = True
         self._last: dict[tuple[int, str], Any] = {}
+        self._echo: dict[str, deque[Any]] = {}
         self._trail = _Trail()
         self._ghost_trail = _Trail()
         self._new_motion_at: float | None = None
@@ -129,9 +134,31 @@ class Session:
         def cb(event: viser.GuiEvent) -> None:
             if event.client is None:  # a value we set ourselves
                 return
-            self._record(key, event.target.value)
+            value = event.target.value
+            if self._is_echo(key, value):  # the browser repeating a value we sent it
+                return
+            self._record(key, value)
 
         return cb
+
+    def _put(self, handle: Any, key: str, value: Any) -> None:
+        """Set a control's value from the server side, remembering it so that the browser's
+        echo of it is not taken for a user's change."""
+        with self._lock:
+            self._echo.setdefault(key, deque(maxlen=16)).append(value)
+        handle.value = value
+
+    def _is_echo(self, key: str, value: Any) -> bool:
+        with self._lock:
+            sent = self._echo.get(key, ())
+            for old in sent:
+                if old == value or (
+                    isinstance(old, float)
+                    and isinstance(value, int | float)
+                    and abs(old - value) <= 1e-9 * max(1.0, abs(old))
+                ):
+                    return True
+        return False
 
     def _clicker(self, key: str):  # type: ignore[no-untyped-def]
         def cb(event: viser.GuiEvent) -> None:
@@ -318,7 +345,7 @@ class Session:
             self.t_play += dt * self.speed
             if self.t_play > self.motion.t1:
                 self.t_play = self.motion.t0
-                self._clear_trails()
+                self._hide_trails()
         self._draw()
 
     def _apply(self, changes: dict[str, Any], since: float | None) -> None:
@@ -330,6 +357,8 @@ class Session:
                 self._load_setup(preset.setup)
                 self.preset = preset
                 self.gui_explanation.content = preset.explanation
+                self.eps = preset.body_size
+                self._put(self.gui_eps, "eps", preset.body_size)
                 rebuild = True
         if "model" in changes:
             self.values["model"] = changes.pop("model")
@@ -345,7 +374,7 @@ class Session:
                 self.values[key] = check_value(key, value)
             except ValueError as err:
                 self._set_status(f"**Problem:** refused: {err}. Kept {CONTROLS[key][0]} = {self.values[key]:g}.")
-                self.gui_controls[key].value = float(self.values[key])
+                self._put(self.gui_controls[key], key, float(self.values[key]))
                 continue
             if self.values["model"] == "gyroscope" and key == "split":
                 self._sync_C3_from_split()
@@ -367,10 +396,10 @@ class Session:
                 self.t_play = min(self.t_play + (self.motion.t1 - self.motion.t0) / 200.0, self.motion.t1)
             elif key == "reset":
                 self.t_play = self.motion.t0
-                self._clear_trails()
+                self._hide_trails()
             elif key == "time":
                 self.t_play = self._checked_display("Time", value, (self.motion.t0, self.motion.t1), self.t_play)
-                self._clear_trails()
+                self._hide_trails()
             elif key == "speed":
                 self.speed = self._checked_display("Speed", value, DISPLAY_RANGES["speed"], self.speed)
             elif key == "eps":
@@ -402,13 +431,13 @@ class Session:
         lo, hi = FIELD_RANGES["C3"]
         if lo <= c3 <= hi:
             self.values["C3"] = c3
-            self.gui_controls["C3"].value = round(c3, 6)
+            self._put(self.gui_controls["C3"], "C3", round(c3, 6))
 
     def _sync_split_from_C3(self) -> None:
         setup = self._setup_from_values()
         split = min(max(setup.gyroscope_split(), FIELD_RANGES["split"][0]), 1.0)
         self.values["split"] = split
-        self.gui_controls["split"].value = round(split, 6)
+        self._put(self.gui_controls["split"], "split", round(split, 6))
 
     def _setup_from_values(self) -> Setup:
         """The Setup of the current control values (each already range-checked)."""
@@ -418,10 +447,10 @@ class Session:
 
     def _load_setup(self, setup: Setup) -> None:
         self.values["model"] = setup.model
-        self.gui_model.value = setup.model
+        self._put(self.gui_model, "model", setup.model)
         for key in CONTROLS:
             self.values[key] = getattr(setup, key)
-            self.gui_controls[key].value = float(getattr(setup, key))
+            self._put(self.gui_controls[key], key, float(getattr(setup, key)))
         self._apply_model_enabling()
 
     def _rebuild(self, since: float | None) -> None:
@@ -437,6 +466,9 @@ class Session:
         frac = (self.t_play - old.t0) / max(old.t1 - old.t0, 1e-12)
         self.t_play = motion.t0 + min(max(frac, 0.0), 1.0) * (motion.t1 - motion.t0)
         self._on_new_motion()
+        if motion.setup.lam0 != self.values["lam0"]:  # moved to a reachable value: show it
+            self.values["lam0"] = motion.setup.lam0
+            self._put(self.gui_controls["lam0"], "lam0", round(motion.setup.lam0, 6))
         if motion.singular is not None:
             where = "up to" if motion.singular.t >= motion.t1 else "from just after"
             self._set_status(
@@ -444,6 +476,8 @@ class Session:
             )
         else:
             self._set_status_ok()
+        if motion.note:
+            self._set_status(self.status + f"  \nNote: {motion.note}.")
         self._new_motion_at = since
 
     def _on_new_motion(self) -> None:
@@ -522,13 +556,16 @@ class Session:
                 self._set(self.h_ghost_disc, "scale", (0.8 * eps, 0.8 * eps, 1.0))
                 spoke = np.array([[[-0.8 * eps, 0, z], [0.8 * eps, 0, z]]], dtype=np.float32)
                 self._set(self.h_ghost_spoke, "points", spoke)
-            self._draw_trail(self._trail, m.trail_segments, m.trail_colors, pose.index, "/trail")
+            # the two trails grow on alternate frames (half the messages; a lag of one frame)
+            if self.frames % 2 == 0 or not self._trail.handles:
+                self._draw_trail(self._trail, m.trail_segments, m.trail_colors, pose.index, "/trail")
             if ghost_on and m.ghost_segments is not None:
-                self._draw_trail(self._ghost_trail, m.ghost_segments, m.ghost_colors, pose.index, "/ghost_trail")
+                if self.frames % 2 == 1 or not self._ghost_trail.handles:
+                    self._draw_trail(self._ghost_trail, m.ghost_segments, m.ghost_colors, pose.index, "/ghost_trail")
             elif self._ghost_trail.handles:
                 self._clear_trail(self._ghost_trail)
             if self.frames % 3 == 0:
-                self._set(self.gui_time, "value", round(self.t_play, 3))
+                self._put(self.gui_time, "time", round(self.t_play, 3))
                 self._draw_readouts(pose)
         self.frames += 1
         if self._new_motion_at is not None:
@@ -542,37 +579,66 @@ class Session:
         m = self.motion
         n_keep = int(self.trail_length / max((m.t1 - m.t0) / (len(m.traj) - 1), 1e-12))
         if n_keep < 1 or i < 1:
-            if trail.handles:
-                self._clear_trail(trail)
+            for slot, h in trail.handles.items():
+                if trail.owner.get(slot, -1) != -1:
+                    h.visible = False
+                    trail.owner[slot] = -1
             return
+        n_slots = n_keep // CHUNK + 2
+        if n_slots != trail.n_slots:
+            self._clear_trail(trail)
+            trail.n_slots = n_slots
         first = max(0, i - n_keep) // CHUNK
         last = (i - 1) // CHUNK  # segment k joins samples k and k + 1; segments < i are drawn
-        for j in list(trail.handles):
-            if not first <= j <= last:
-                trail.handles.pop(j).remove()
-                trail.filled.pop(j, None)
-        for j in range(first, last + 1):
+        wanted = {j % n_slots: j for j in range(first, last + 1)}
+        for slot, h in trail.handles.items():
+            if slot not in wanted and trail.owner.get(slot, -1) != -1:
+                h.visible = False
+                trail.owner[slot] = -1
+        for slot, j in wanted.items():
             a, b = j * CHUNK, min((j + 1) * CHUNK, len(segs))
             head = min(i, b)  # segments a .. head - 1 are real
-            if trail.filled.get(j) == head:
+            fresh = trail.owner.get(slot) != j
+            if not fresh and trail.filled.get(slot) == head:
                 continue
-            pts = segs[a:b].copy()
-            if head < b:
-                pts[head - a :] = segs[head - 1, 1]  # collapse the segments ahead of the head
-            h = trail.handles.get(j)
+            pts = np.empty((CHUNK, 2, 3), dtype=np.float32)
+            pts[: b - a] = segs[a:b]
+            pts[head - a :] = segs[head - 1, 1]  # collapse the segments ahead of the head
+            h = trail.handles.get(slot)
             if h is None:
-                trail.handles[j] = self.client.scene.add_line_segments(
-                    f"{root}/c{j}", pts, cols[a:b], thickness=0.014 * m.setup.R
+                c = np.empty((CHUNK, 2, 3), dtype=np.uint8)
+                c[: b - a] = cols[a:b]
+                c[b - a :] = cols[b - 1, 1]
+                trail.handles[slot] = self.client.scene.add_line_segments(
+                    f"{root}/s{slot}", pts, c, thickness=0.014 * m.setup.R
                 )
             else:
                 h.points = pts
-            trail.filled[j] = head
+                if fresh:
+                    c = np.empty((CHUNK, 2, 3), dtype=np.uint8)
+                    c[: b - a] = cols[a:b]
+                    c[b - a :] = cols[b - 1, 1]
+                    h.colors = c
+                    h.visible = True
+            trail.owner[slot] = j
+            trail.filled[slot] = head
 
     def _clear_trail(self, trail: _Trail) -> None:
+        """Remove every handle (a new motion or a new trail length)."""
         for h in trail.handles.values():
             h.remove()
         trail.handles.clear()
+        trail.owner.clear()
         trail.filled.clear()
+        trail.n_slots = 0
+
+    def _hide_trails(self) -> None:
+        """Hide the trails' chunks without removing them (wrap-around, scrubbing)."""
+        for trail in (self._trail, self._ghost_trail):
+            for slot, h in trail.handles.items():
+                if trail.owner.get(slot, -1) != -1:
+                    h.visible = False
+                    trail.owner[slot] = -1
 
     def _clear_trails(self) -> None:
         self._clear_trail(self._trail)

@@ -126,8 +126,11 @@ class Setup:
         """C5^2 = 2 I E_int with E_int = E_tr (1 - split) / split (eq63)."""
         return 2.0 * self.I * self.energy_translational * (1.0 - self.split) / self.split
 
-    def build(self) -> tuple[ph.Params, ph.State]:
-        """(Params, State at t = 0); ValueError naming the violated condition if no motion exists."""
+    def build(self, lam0_nearest: bool = False) -> tuple[ph.Params, ph.State]:
+        """(Params, State at t = 0); ValueError naming the violated condition if no motion exists.
+
+        lam0_nearest: start from the nearest turning point when lam0 is not reachable
+        (the viewer does; presets and the command line are strict)."""
         params = self.params
         common = dict(C1=self.C1, C2=self.C2, C3=self.C3, phase=self.phase, v0=self.v0, alpha0=self.alpha0)
         tr = ph.translational_feasibility(params, self.C1**2, self.m * self.C2, self.I * self.C3)
@@ -148,6 +151,7 @@ class Setup:
             C5sq=self.C5sq,
             lam0=self.lam0,
             beta0=self.beta0,
+            lam0_nearest=lam0_nearest,
             **common,  # type: ignore[arg-type]
         )
         return params, state

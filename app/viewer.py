@@ -43,7 +43,8 @@ class Viewer:
     def start(self) -> int:
         self.server = viser.ViserServer(host=self.host, port=self.requested_port, label="geodetics", verbose=False)
         self.server.gui.configure_theme(titlebar_content=None, dark_mode=False)
-        self.server.initial_camera.position = (2.45, -1.45, 1.05)
+        self.server.initial_camera.fov = 0.8  # radians (46 degrees): frames the sphere of radius 1
+        self.server.initial_camera.position = (2.75, -1.6, 1.15)
         self.server.initial_camera.look_at = (0.0, 0.0, 0.0)
         self.server.initial_camera.up = (0.0, 0.0, 1.0)
         self.server.on_client_connect(self._connect)

@@ -60,8 +60,13 @@ def latency(viewer: Viewer, preset_title: str | None, key: str, values: np.ndarr
 
 def load(viewer: Viewer, n: int, trail: bool, duration: float = 8.0) -> dict[str, float]:
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.Popen([sys.executable, str(ROOT / "benchmarks" / "_clients.py"), str(viewer.port), str(n)],
-                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=env)
+    proc = subprocess.Popen(
+        [sys.executable, str(ROOT / "benchmarks" / "_clients.py"), str(viewer.port), str(n)],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        text=True,
+        env=env,
+    )
     assert proc.stdout is not None and proc.stdin is not None
     assert proc.stdout.readline().strip() == "connected"
     wait(lambda: len(viewer.sessions) == n)
@@ -99,8 +104,12 @@ def main() -> None:
         print("latency from a control change to the first frame of the new trajectory (60 changes each)")
         cases = (
             ("gyroscope, paper case, C3", None, "C3", np.linspace(0.6, 1.8, 60)),
-            ("incompressible 'deforming', C2", "Incompressible body in hyperbolic potentials: stretching",
-             "C2", np.linspace(0.0, 0.3, 60)),
+            (
+                "incompressible 'deforming', C2",
+                "Incompressible body in hyperbolic potentials: stretching",
+                "C2",
+                np.linspace(0.0, 0.3, 60),
+            ),
         )
         for name, title, key, values in cases:
             med, p95 = latency(viewer, title, key, values)
@@ -113,8 +122,10 @@ def main() -> None:
         print("server CPU with N connected tabs at the animation rate (everything on)")
         for n in (1, 4, 16):
             r = load(viewer, n, True)
-            print(f"  {n:2d} sessions: {r['cpu_cores']:.2f} cores, {r['fps']:.1f} fps per session, "
-                  f"{r['bytes_per_frame']:.0f} B/frame")
+            print(
+                f"  {n:2d} sessions: {r['cpu_cores']:.2f} cores, {r['fps']:.1f} fps per session, "
+                f"{r['bytes_per_frame']:.0f} B/frame"
+            )
     finally:
         viewer.stop()
 

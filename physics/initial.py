@@ -17,7 +17,7 @@ from scipy.optimize import minimize_scalar
 
 from .constants import internal_cubic, translational_quadratic
 from .hamiltonian import barrier_W, pole_numerators
-from .internal import allowed_interval, cubic_P
+from .internal import P_roots, allowed_interval, cubic_P, is_root
 from .params import Params, State, check_model
 
 __all__ = ["Feasibility", "initial_state", "internal_feasibility", "translational_feasibility"]
@@ -58,8 +58,9 @@ def _minimize_on(f, a: float, b: float, n: int = 801) -> float:  # type: ignore[
     vals = np.asarray(f(grid), dtype=float)
     i = int(np.argmin(vals))
     lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
-    res = minimize_scalar(lambda z: float(f(np.array([z]))[0]), bounds=(lo, hi), method="bounded",
-                          options={"xatol": 1e-13})
+    res = minimize_scalar(
+        lambda z: float(f(np.array([z]))[0]), bounds=(lo, hi), method="bounded", options={"xatol": 1e-13}
+    )
     return float(min(vals[i], res.fun))
 
 
@@ -140,6 +141,7 @@ def initial_state(
     beta0: float = 0.0,
     lam0: float | None = None,
     lam_rising: bool = True,
+    lam0_nearest: bool = False,
 ) -> State:
     """The state at t = 0 of the motion with the paper's constants.
 
@@ -149,7 +151,8 @@ def initial_state(
     ``C5sq`` = C5^2) or energy and split (eq63); C3, C4 free.
     phase: where on the orbit x = x_c + A sin(phase) to start (0: at x_c, x increasing,
     as the paper's t = 0). lam0: initial lambda (default: the lower turning point of the
-    internal motion); lam_rising: the sign of p_lambda.
+    internal motion); lam_rising: the sign of p_lambda; lam0_nearest: if lam0 is not
+    reachable, start from the nearest turning point instead of raising.
     Raises ValueError naming the violated condition when no real motion exists.
     """
     check_model(model)
@@ -241,8 +244,12 @@ def initial_state(
         lam0 = float(lam0)
         if not (math.isfinite(lam0) and lam0 > 0.0):
             raise ValueError(f"lam0 must be finite and > 0, got {lam0!r}")
+        if lam0_nearest:
+            lam0 = nearest_allowed_lambda(P, lam0)
         y0 = math.cosh(2.0 * lam0)
         Py = float(P(y0))
+        if Py < 0.0 and is_root(P, y0):
+            Py = 0.0  # a turning point, up to rounding
         if Py < 0.0:
             lo = _allowed_lams(P)
             raise ValueError(
@@ -263,15 +270,29 @@ def _first_allowed(P: np.poly1d) -> float:
     return cands[0] * (1.0 + 1e-12)
 
 
-def _allowed_lams(P: np.poly1d) -> str:
-    """A description of the lambda intervals where P(cosh 2 lam) >= 0."""
-    roots = sorted(r.real for r in np.roots(np.trim_zeros(P.coeffs, "f")) if abs(r.imag) < 1e-9 and r.real > 1.0)
+def lambda_intervals(P: np.poly1d) -> list[tuple[float, float]]:
+    """The intervals of lambda >= 0 where P(cosh 2 lambda) >= 0 (eq70): where an internal
+    motion with these constants can be; their inner ends are turning points."""
+    roots = [float(r) for r in P_roots(P) if r > 1.0]
     edges = [1.0, *roots, math.inf]
-    parts = []
+    out = []
     for a, b in itertools.pairwise(edges):
         mid = 0.5 * (a + b) if math.isfinite(b) else a + 1.0
         if P(mid) >= 0.0:
-            la = 0.5 * math.acosh(a)
-            lb = 0.5 * math.acosh(b) if math.isfinite(b) else math.inf
-            parts.append(f"[{la:.6g}, {lb:.6g}]")
-    return " or ".join(parts) or "none"
+            out.append((0.5 * math.acosh(a), 0.5 * math.acosh(b) if math.isfinite(b) else math.inf))
+    return out
+
+
+def _allowed_lams(P: np.poly1d) -> str:
+    """A description of the lambda intervals where P(cosh 2 lam) >= 0."""
+    return " or ".join(f"[{a:.6g}, {b:.6g}]" for a, b in lambda_intervals(P)) or "none"
+
+
+def nearest_allowed_lambda(P: np.poly1d, lam0: float) -> float:
+    """lam0 if P(cosh 2 lam0) >= 0, else the nearest end of an allowed interval (> 0)."""
+    if P(math.cosh(2.0 * lam0)) >= 0.0:
+        return lam0
+    ends = [e for a, b in lambda_intervals(P) for e in (a, b) if 0.0 < e < math.inf]
+    if not ends:
+        raise ValueError("no real internal motion: P(y) < 0 for all y >= 1 (eq70)")
+    return min(ends, key=lambda e: abs(e - lam0))

@@ -75,7 +75,7 @@ def allowed_interval(P: np.poly1d, y0: float) -> tuple[float, float]:
     return y_lo, y_hi
 
 
-def _is_root(P: np.poly1d, y: float) -> bool:
+def is_root(P: np.poly1d, y: float) -> bool:
     """|P(y)| negligible against the size of its terms (a turning point)."""
     terms = np.abs(P.coeffs) * np.abs(y) ** np.arange(P.order, -1, -1)
     return bool(abs(P(y)) <= 1e-10 * terms.sum())
@@ -104,7 +104,7 @@ def t_of_y(P: np.poly1d, I: float, y_a: float, y_b: float) -> float:
         return -t_of_y(P, I, y_b, y_a)
     if y_b == y_a:
         return 0.0
-    ra, rb = _is_root(P, y_a), _is_root(P, y_b)
+    ra, rb = is_root(P, y_a), is_root(P, y_b)
     if ra and rb:
         mid = 0.5 * (y_a + y_b)
         val = _piece_from_root(P, y_a, mid) - _piece_from_root(P, y_b, mid)

@@ -1,0 +1,46 @@
+"""Take the README's screenshot of the viewer in headless Chromium (software WebGL).
+
+Run from the repository root: python scripts/screenshot.py [out.png] [preset]
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from playwright.sync_api import sync_playwright  # noqa: E402
+
+from app.viewer import Viewer  # noqa: E402
+from tests.browser_helpers import dismiss_notifications, launch, open_viewer  # noqa: E402
+
+
+def main() -> None:
+    out = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "assets" / "screenshot.png"
+    preset = sys.argv[2] if len(sys.argv) > 2 else "paper"
+    frac = float(sys.argv[3]) if len(sys.argv) > 3 else 0.45  # where in the time window to pause
+    viewer = Viewer(port=8765, preset=preset)
+    port = viewer.start()
+    try:
+        with sync_playwright() as p:
+            browser = launch(p)
+            page = open_viewer(browser, port, width=1500, height=950)
+            page.wait_for_timeout(3000)
+            session = next(iter(viewer.sessions.values()))
+            session.set_control("play", True)  # pause ...
+            m = session.motion
+            session.set_control("time", m.t0 + frac * (m.t1 - m.t0))  # ... at a chosen time
+            page.wait_for_timeout(4000)  # software WebGL: let the browser catch up
+            dismiss_notifications(page)
+            page.wait_for_timeout(500)
+            page.screenshot(path=str(out))
+            browser.close()
+    finally:
+        viewer.stop()
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    main()
