@@ -13,6 +13,7 @@ import threading
 import time
 import traceback
 from collections import deque
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -20,8 +21,10 @@ import numpy as np
 import viser
 import viser.uplot
 
+from .export import trajectory_bytes
 from .geometry import disc_mesh, graticule, material_points_local, quat_from_matrix, sphere_mesh
-from .presets import BODY_SIZE_RANGE, Preset, list_presets, load_preset
+from .paper_panel import PaperPanel, compute_paper_content
+from .presets import BODY_SIZE_RANGE, Preset, list_presets, load_preset, preset_to_toml
 from .scene_data import Motion, compute_motion
 from .setup import FIELD_RANGES, Setup, check_value
 
@@ -54,6 +57,9 @@ CONTROLS: dict[str, tuple[str, float]] = {
 }
 #: controls that only the incompressible model uses (disabled for the gyroscope)
 INCOMPRESSIBLE_ONLY = ("C4", "sigma1", "sigma2", "sigma3", "lam0")
+
+#: background work shared by all sessions (the Paper tab's table and figures)
+_WORKERS = ThreadPoolExecutor(max_workers=2, thread_name_prefix="geodetics-paper")
 
 DISPLAY_RANGES = {"eps": BODY_SIZE_RANGE, "trail": (0.0, 50.0), "speed": (0.0, 5.0)}
 
@@ -99,6 +105,8 @@ class Session:
         self.show_reference = True
         self._last: dict[tuple[int, str], Any] = {}
         self._echo: dict[str, deque[Any]] = {}
+        self._paper_job: Future[Any] | None = None
+        self.downloads: deque[tuple[str, bytes]] = deque(maxlen=8)  # (filename, content) sent
         self._trail = _Trail()
         self._ghost_trail = _Trail()
         self._new_motion_at: float | None = None
@@ -171,83 +179,101 @@ class Session:
         gui = self.client.gui
         gui.configure_theme(control_width="large")
         self.gui_status = gui.add_markdown("")
-        with gui.add_folder("Presets"):
-            titles = [self.presets[n].title for n in self.presets]
-            self.gui_preset = gui.add_dropdown("Preset", titles, initial_value=self.preset.title)
-            self.gui_preset.on_update(self._recorder("preset"))
-            self.gui_explanation = gui.add_markdown(self.preset.explanation)
-        with gui.add_folder("Model"):
-            self.gui_model = gui.add_dropdown(
-                "Model", ("gyroscope", "incompressible"), initial_value=self.values["model"]
-            )
-            self.gui_model.on_update(self._recorder("model"))
-        self.gui_controls: dict[str, Any] = {}
-        with gui.add_folder("Constants"):
-            for key, (label, step) in CONTROLS.items():
-                lo, hi = FIELD_RANGES[key]
-                h = gui.add_slider(
-                    label, min=lo, max=hi, step=step, initial_value=float(self.values[key]), hint=_HINTS.get(key)
+        tabs = gui.add_tab_group()
+        with tabs.add_tab("Motion"):
+            with gui.add_folder("Presets"):
+                titles = [self.presets[n].title for n in self.presets]
+                self.gui_preset = gui.add_dropdown("Preset", titles, initial_value=self.preset.title)
+                self.gui_preset.on_update(self._recorder("preset"))
+                self.gui_explanation = gui.add_markdown(self.preset.explanation)
+            with gui.add_folder("Model"):
+                self.gui_model = gui.add_dropdown(
+                    "Model", ("gyroscope", "incompressible"), initial_value=self.values["model"]
                 )
-                h.on_update(self._recorder(key))
-                self.gui_controls[key] = h
-        with gui.add_folder("Playback"):
-            self.gui_play = gui.add_button("Pause")
-            self.gui_play.on_click(self._clicker("play"))
-            self.gui_step = gui.add_button("Step")
-            self.gui_step.on_click(self._clicker("step"))
-            self.gui_reset = gui.add_button("Reset")
-            self.gui_reset.on_click(self._clicker("reset"))
-            self.gui_speed = gui.add_slider("Speed", *DISPLAY_RANGES["speed"], step=0.05, initial_value=self.speed)
-            self.gui_speed.on_update(self._recorder("speed"))
-            self.gui_time = gui.add_slider("Time", self.motion.t0, self.motion.t1, step=1e-3, initial_value=self.t_play)
-            self.gui_time.on_update(self._recorder("time"))
-        with gui.add_folder("Display"):
-            self.gui_eps = gui.add_slider("Body size", *DISPLAY_RANGES["eps"], step=0.005, initial_value=self.eps)
-            self.gui_eps.on_update(self._recorder("eps"))
-            self.gui_trail = gui.add_slider(
-                "Trail length",
-                *DISPLAY_RANGES["trail"],
-                step=0.1,
-                initial_value=round(self.trail_length, 1),
-                hint="in model time units",
+                self.gui_model.on_update(self._recorder("model"))
+            self.gui_controls: dict[str, Any] = {}
+            with gui.add_folder("Constants"):
+                for key, (label, step) in CONTROLS.items():
+                    lo, hi = FIELD_RANGES[key]
+                    h = gui.add_slider(
+                        label, min=lo, max=hi, step=step, initial_value=float(self.values[key]), hint=_HINTS.get(key)
+                    )
+                    h.on_update(self._recorder(key))
+                    self.gui_controls[key] = h
+            with gui.add_folder("Playback"):
+                self.gui_play = gui.add_button("Pause")
+                self.gui_play.on_click(self._clicker("play"))
+                self.gui_step = gui.add_button("Step")
+                self.gui_step.on_click(self._clicker("step"))
+                self.gui_reset = gui.add_button("Reset")
+                self.gui_reset.on_click(self._clicker("reset"))
+                self.gui_speed = gui.add_slider("Speed", *DISPLAY_RANGES["speed"], step=0.05, initial_value=self.speed)
+                self.gui_speed.on_update(self._recorder("speed"))
+                self.gui_time = gui.add_slider(
+                    "Time", self.motion.t0, self.motion.t1, step=1e-3, initial_value=self.t_play
+                )
+                self.gui_time.on_update(self._recorder("time"))
+            with gui.add_folder("Display"):
+                self.gui_eps = gui.add_slider("Body size", *DISPLAY_RANGES["eps"], step=0.005, initial_value=self.eps)
+                self.gui_eps.on_update(self._recorder("eps"))
+                self.gui_trail = gui.add_slider(
+                    "Trail length",
+                    *DISPLAY_RANGES["trail"],
+                    step=0.1,
+                    initial_value=round(self.trail_length, 1),
+                    hint="in model time units",
+                )
+                self.gui_trail.on_update(self._recorder("trail"))
+                self.gui_ghost = gui.add_checkbox(
+                    "Ghost geodesic",
+                    initial_value=self.show_ghost,
+                    hint="a body from the same point with the same velocity and no spin (C3 = 0)",
+                )
+                self.gui_ghost.on_update(self._recorder("ghost"))
+                self.gui_ref = gui.add_checkbox(
+                    "Reference geodesic",
+                    initial_value=self.show_reference,
+                    hint="the meridian the paper compares with (eq82b)",
+                )
+                self.gui_ref.on_update(self._recorder("reference"))
+            with gui.add_folder("Readouts"):
+                self.gui_readout = gui.add_markdown("")
+                self.gui_orbit = gui.add_markdown("")
+            with gui.add_folder("Plots", expand_by_default=False):
+                self.gui_plot_angles = gui.add_uplot(
+                    data=(np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2)),
+                    series=(
+                        viser.uplot.Series(label="t"),
+                        viser.uplot.Series(label="u [deg]", stroke="#1f77b4", width=2),
+                        viser.uplot.Series(label="v [deg]", stroke="#d62728", width=2),
+                        viser.uplot.Series(label="α [deg]", stroke="#2ca02c", width=2),
+                    ),
+                    title="u, v, α against t",
+                    aspect=1.6,
+                    scales={"x": viser.uplot.Scale(time=False)},
+                )
+                self.gui_plot_energy = gui.add_uplot(
+                    data=(np.zeros(2), np.zeros(2)),
+                    series=(
+                        viser.uplot.Series(label="t"),
+                        viser.uplot.Series(label="(E - E0)/|E0|", stroke="#9467bd", width=2),
+                    ),
+                    title="relative energy drift",
+                    aspect=1.6,
+                    scales={"x": viser.uplot.Scale(time=False)},
+                )
+        with tabs.add_tab("Paper"):
+            self.paper_panel = PaperPanel(gui)
+        with tabs.add_tab("Export"):
+            gui.add_markdown(
+                "Download the current trajectory (columns t, u, v, alpha, beta, lam, p_u, p_v, p_alpha, "
+                "p_beta, p_lam, pos_x, pos_y, pos_z, energy; angles in radians) or the current constants "
+                "as a preset file, which `geodetics ... --preset FILE` and this viewer can reopen."
             )
-            self.gui_trail.on_update(self._recorder("trail"))
-            self.gui_ghost = gui.add_checkbox(
-                "Ghost geodesic",
-                initial_value=self.show_ghost,
-                hint="a body from the same point with the same velocity and no spin (C3 = 0)",
-            )
-            self.gui_ghost.on_update(self._recorder("ghost"))
-            self.gui_ref = gui.add_checkbox(
-                "Reference geodesic",
-                initial_value=self.show_reference,
-                hint="the meridian the paper compares with (eq82b)",
-            )
-            self.gui_ref.on_update(self._recorder("reference"))
-        with gui.add_folder("Readouts"):
-            self.gui_readout = gui.add_markdown("")
-            self.gui_orbit = gui.add_markdown("")
-        with gui.add_folder("Plots", expand_by_default=False):
-            self.gui_plot_angles = gui.add_uplot(
-                data=(np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2)),
-                series=(
-                    viser.uplot.Series(label="t"),
-                    viser.uplot.Series(label="u [deg]", stroke="#1f77b4", width=2),
-                    viser.uplot.Series(label="v [deg]", stroke="#d62728", width=2),
-                    viser.uplot.Series(label="α [deg]", stroke="#2ca02c", width=2),
-                ),
-                title="u, v, α against t",
-                aspect=1.6,
-            )
-            self.gui_plot_energy = gui.add_uplot(
-                data=(np.zeros(2), np.zeros(2)),
-                series=(
-                    viser.uplot.Series(label="t"),
-                    viser.uplot.Series(label="(E - E0)/|E0|", stroke="#9467bd", width=2),
-                ),
-                title="relative energy drift",
-                aspect=1.6,
-            )
+            self.gui_export_csv = gui.add_button("Download trajectory (CSV)")
+            self.gui_export_csv.on_click(self._clicker("export_csv"))
+            self.gui_export_preset = gui.add_button("Download preset (TOML)")
+            self.gui_export_preset.on_click(self._clicker("export_preset"))
         self._apply_model_enabling()
 
     def _apply_model_enabling(self) -> None:
@@ -341,6 +367,13 @@ class Session:
             since, self._pending_since = self._pending_since, None
         if changes:
             self._apply(changes, since)
+        job = self._paper_job
+        if job is not None and job.done():
+            self._paper_job = None
+            try:
+                self.paper_panel.show(job.result())
+            except Exception as err:  # the Paper tab must not take the session down
+                self.errors.append(f"paper tab: {err}")
         if self.playing:
             self.t_play += dt * self.speed
             if self.t_play > self.motion.t1:
@@ -409,6 +442,10 @@ class Session:
                     "Trail length", value, DISPLAY_RANGES["trail"], self.trail_length
                 )
                 self._clear_trails()
+            elif key == "export_csv":
+                self._export_csv()
+            elif key == "export_preset":
+                self._export_preset()
             elif key == "ghost":
                 self.show_ghost = bool(value)
             elif key == "reference":
@@ -512,6 +549,7 @@ class Session:
         )
         self._e0 = float(e0)
         self._energy = e
+        self._paper_job = _WORKERS.submit(compute_paper_content, m.setup, self.presets["paper"].setup)
 
     def _set_status(self, text: str) -> None:
         self.status = text
@@ -664,6 +702,25 @@ class Session:
             mom += f", p_β = {tr.p_beta[i]:.6g}"
         rows.append(mom + " (drift 0: exact constants)")
         self.gui_readout.content = "  \n".join(rows)
+
+    # -- export ------------------------------------------------------------------------
+    def _export_csv(self) -> None:
+        name = f"geodetics-{self.preset.name if self.motion.setup == self.preset.setup else 'custom'}.csv"
+        content = trajectory_bytes(self.motion.traj, ".csv")
+        self._send(name, content)
+
+    def _export_preset(self) -> None:
+        setup = self.motion.setup
+        same = setup == self.preset.setup
+        title = self.preset.title if same else f"Custom case (from the viewer, based on '{self.preset.title}')"
+        explanation = self.preset.explanation if same else "Constants set in the geodetics viewer."
+        content = preset_to_toml(setup, title, explanation, body_size=self.eps).encode()
+        self._send("geodetics-preset.toml", content)
+
+    def _send(self, name: str, content: bytes) -> None:
+        self.downloads.append((name, content))
+        self.client.send_file_download(name, content, save_immediately=True)
+        self._set_status(self.status.split("  \nExported")[0] + f"  \nExported {name} ({len(content)} bytes).")
 
     # -- for tests and benchmarks ----------------------------------------------------------
     def set_control(self, key: str, value: Any) -> None:

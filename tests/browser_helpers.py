@@ -35,10 +35,12 @@ def launch(playwright):  # type: ignore[no-untyped-def]
     return playwright.chromium.launch(executable_path=path, args=CHROMIUM_ARGS)
 
 
-def open_viewer(browser, port: int, width: int = 1400, height: int = 900):  # type: ignore[no-untyped-def]
+def open_viewer(browser, port: int, width: int = 1100, height: int = 750):  # type: ignore[no-untyped-def]
+    """A new tab on the viewer, once its control panel is there. Software WebGL is slow and
+    two tabs share two cores with the test run: allow a generous 90 s."""
     page = browser.new_page(viewport={"width": width, "height": height})
-    page.goto(f"http://127.0.0.1:{port}")
-    page.wait_for_selector("text=Energy split", timeout=30_000)
+    page.goto(f"http://127.0.0.1:{port}", timeout=90_000)
+    page.wait_for_selector("text=Energy split", timeout=90_000)
     return page
 
 
