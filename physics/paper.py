@@ -60,9 +60,18 @@ def geodesic_state(v0: float = 0.0) -> State:
     return State(u=math.pi / 2, v=v0, alpha=0.0, p_u=1.0, p_v=0.0, p_alpha=0.0)
 
 
+def _domain(x: ArrayLike, half: float) -> Array:
+    """x as an array on [-half, half]: values beyond it by rounding (1e-12) are clipped,
+    values farther out are an error (the closed forms are not real there)."""
+    x = np.asarray(x, dtype=float)
+    if np.any(np.abs(x) > half * (1.0 + 1e-12)) or not np.all(np.isfinite(x)):
+        raise ValueError(f"x must lie in [-{half:g}, {half:g}]")
+    return np.clip(x, -half, half)
+
+
 def t_geodesic(x: ArrayLike, t0: float = 0.0) -> Array:
     """eq82a: t(x) = arcsin(x) + t0 for the geodesic, x in [-1, 1]."""
-    return np.arcsin(np.asarray(x, dtype=float)) + t0
+    return np.arcsin(_domain(x, 1.0)) + t0
 
 
 def x_geodesic(t: ArrayLike, t0: float = 0.0) -> Array:
@@ -72,7 +81,7 @@ def x_geodesic(t: ArrayLike, t0: float = 0.0) -> Array:
 
 def t_geodetic(x: ArrayLike, t0: float = 0.0) -> Array:
     """eq82: t(x) = arcsin(2 x) / 2 + t0 for the geodetic, x in [-1/2, 1/2]."""
-    return 0.5 * np.arcsin(2.0 * np.asarray(x, dtype=float)) + t0
+    return 0.5 * np.arcsin(2.0 * _domain(x, 0.5)) + t0
 
 
 def x_geodetic(t: ArrayLike, t0: float = 0.0) -> Array:
@@ -84,7 +93,7 @@ def v_pm(x: ArrayLike, sign: int = 1, v0: float = 0.0) -> Array:
     """eq83: v_pm(x) = arctan(sqrt(1 - 4 x^2) / (pm sqrt 3)) + v0 (radians)."""
     if sign not in (1, -1):
         raise ValueError(f"sign must be +1 or -1, got {sign!r}")
-    x = np.asarray(x, dtype=float)
+    x = _domain(x, 0.5)
     return np.arctan(np.sqrt(np.maximum(1.0 - 4.0 * x * x, 0.0)) / (sign * PAPER_C3)) + v0
 
 
@@ -92,7 +101,7 @@ def alpha_pm(x: ArrayLike, sign: int = 1, alpha0: float = 0.0) -> Array:
     """eq84: alpha_pm(x) = alpha0 + [arctan((1 + 4x) / (pm sqrt(3 (1 - 4x^2))))
     - arctan((1 - 4x) / (pm sqrt(3 (1 - 4x^2))))] / 2 (radians); at x = +/- 1/2 the
     limits +/- pi/2 (times pm) are taken."""
-    x = np.asarray(x, dtype=float)
+    x = _domain(x, 0.5)
     if sign not in (1, -1):
         raise ValueError(f"sign must be +1 or -1, got {sign!r}")
     d = np.sqrt(3.0 * np.maximum(1.0 - 4.0 * x * x, 0.0))

@@ -12,6 +12,7 @@ import threading
 import time
 import urllib.request
 
+import numpy as np
 import pytest
 
 from app.cli import build_parser
@@ -236,5 +237,53 @@ def test_presets_load_in_the_viewer(viewer: Viewer) -> None:
             s.set_control("preset", preset.title)
             assert _wait(lambda: s.motion.setup == preset.setup, timeout=10), name  # noqa: B023
             assert s.gui_explanation.content == preset.explanation
+    finally:
+        c.close()
+
+
+def test_paper_tab_shows_table_and_figures(viewer: Viewer) -> None:
+    from physics.paper import v_pm
+
+    c, s = _one_session(viewer)
+    try:
+        assert _wait(lambda: "22.208" in s.paper_panel.md_table.content)
+        md = s.paper_panel.md_table.content
+        assert "| -pi/8 | -0.3536 | 22.208 | -40.893 | -0.35 | 22.2 | -40.9 |" in md
+        assert "Every value rounds to the printed one" in md
+        chart = s.paper_panel.charts["fig3_v_plus_of_x"]
+        x, y_curve, y_points = chart.data
+        points = list(chart.series[2]["points"]["filter"])
+        curve = np.setdiff1d(np.arange(x.size), points)
+        assert len(points) == 13 and curve.size == 201
+        assert np.allclose(y_curve[curve], np.degrees(v_pm(x[curve], +1)), atol=1e-9)  # eq83 itself
+        inner = np.abs(x[points]) < 0.49  # the integrator's points, off the vertical tangents
+        assert np.allclose(y_points[points][inner], np.degrees(v_pm(x[points][inner], +1)), atol=1e-6)
+        s.set_control("C3", 1.0)  # a custom case: the tab follows it
+        assert _wait(lambda: "current case" in s.paper_panel.md_title.content)
+    finally:
+        c.close()
+
+
+def test_export_trajectory_and_preset(viewer: Viewer, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    import io
+
+    from app.presets import load_preset
+
+    c, s = _one_session(viewer)
+    try:
+        s.set_control("C2", 0.1)
+        assert _wait(lambda: s.motion.setup.C2 == 0.1)
+        s.set_control("export_csv", True)
+        s.set_control("export_preset", True)
+        assert _wait(lambda: len(s.downloads) == 2)
+        (name_csv, csv_bytes), (name_toml, toml_bytes) = s.downloads
+        assert name_csv.endswith(".csv") and name_toml.endswith(".toml")
+        data = np.loadtxt(io.BytesIO(csv_bytes), delimiter=",", skiprows=1)
+        assert data.shape == (len(s.motion.traj), 15)
+        assert np.array_equal(data[:, 0], s.motion.traj.t) and np.array_equal(data[:, 2], s.motion.traj.v)
+        f = tmp_path / name_toml
+        f.write_bytes(toml_bytes)
+        assert load_preset(f).setup == s.motion.setup  # reopens with --preset FILE
+        assert "Exported" in s.status
     finally:
         c.close()
