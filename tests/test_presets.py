@@ -36,7 +36,7 @@ def test_preset_loads_is_feasible_and_integrates(name: str) -> None:
 
 def test_paper_preset_is_the_papers_case() -> None:
     s = load_preset("paper").setup
-    params, state = s.build()
+    _, state = s.build()
     assert state.u == pytest.approx(np.pi / 2) and state.v == pytest.approx(np.pi / 6)
     assert state.p_u == pytest.approx(1.0) and state.p_alpha == pytest.approx(np.sqrt(3))
     assert s.t_start == pytest.approx(-np.pi / 4)
