@@ -14,8 +14,9 @@ import numpy as np
 
 __all__ = ["build_parser", "main"]
 
-CONSTANT_OPTIONS = ("C1", "C2", "C3", "C4", "split", "kappa1", "kappa2", "kappa3",
-                    "sigma1", "sigma2", "sigma3", "lam0", "m", "R", "I")  # fmt: skip
+from .presets import CONSTANT_KEYS
+
+CONSTANT_OPTIONS = (*CONSTANT_KEYS, "split")
 
 
 class CliError(Exception):

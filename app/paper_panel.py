@@ -85,20 +85,10 @@ class PaperPanel:
         self.md_title = gui.add_markdown("")
         self.md_table = gui.add_markdown("")
         self.charts: dict[str, Any] = {}
-        self.notes: dict[str, Any] = {}
         for name in CHARTED:
             self.charts[name] = gui.add_uplot(
                 data=(np.zeros(2), np.zeros(2), np.zeros(2)),
-                series=(
-                    viser.uplot.Series(label="x"),
-                    viser.uplot.Series(label="closed form", stroke="#1f4e9c", width=2),
-                    viser.uplot.Series(
-                        label="integrator",
-                        stroke="#d1452b",
-                        width=0,
-                        points=viser.uplot.Series_Points(show=True, size=6),
-                    ),
-                ),
+                series=_series(()),
                 title=name,
                 aspect=1.5,
                 scales={"x": viser.uplot.Scale(time=False)},

@@ -21,23 +21,10 @@ __all__ = ["PRESET_DIR", "Preset", "PresetError", "list_presets", "load_preset",
 
 PRESET_DIR = Path(__file__).resolve().parents[1] / "assets" / "presets"
 
-_CONSTANTS = {
-    "C1",
-    "C2",
-    "C3",
-    "split",
-    "C4",
-    "kappa1",
-    "kappa2",
-    "kappa3",
-    "sigma1",
-    "sigma2",
-    "sigma3",
-    "lam0",
-    "m",
-    "R",
-    "I",
-}
+#: the constants a preset may set, in the order preset files list them
+CONSTANT_KEYS = ("C1", "C2", "C3", "C4", "kappa1", "kappa2", "kappa3", "sigma1", "sigma2", "sigma3",
+                 "lam0", "m", "R", "I")  # fmt: skip
+_CONSTANTS = {*CONSTANT_KEYS, "split"}
 _START = {"phase_deg": "phase", "v0_deg": "v0", "alpha0_deg": "alpha0", "beta0_deg": "beta0"}
 _WINDOW = {"t_start", "periods"}
 _DISPLAY = {"body_size"}
@@ -150,25 +137,7 @@ def list_presets() -> list[str]:
 
 def preset_to_toml(setup: Setup, title: str, explanation: str, body_size: float = BODY_SIZE) -> str:
     """A preset file for ``setup`` (loads back with :func:`load_preset`)."""
-    c = {
-        k: getattr(setup, k)
-        for k in (
-            "C1",
-            "C2",
-            "C3",
-            "C4",
-            "kappa1",
-            "kappa2",
-            "kappa3",
-            "sigma1",
-            "sigma2",
-            "sigma3",
-            "lam0",
-            "m",
-            "R",
-            "I",
-        )
-    }
+    c = {k: getattr(setup, k) for k in CONSTANT_KEYS}
     if setup.model == "incompressible":
         c["split"] = setup.split
     lines = [

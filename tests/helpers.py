@@ -9,6 +9,8 @@ asserted at 1e-8 (the accuracy the package promises) unless a test says otherwis
 from __future__ import annotations
 
 import math
+import time
+from collections.abc import Callable
 
 import numpy as np
 
@@ -40,3 +42,14 @@ def velocity_on_sphere(params: ph.Params, state: ph.State) -> tuple[np.ndarray, 
 def assert_close(name: str, got: np.ndarray, want: np.ndarray, tol: float) -> None:
     err = float(np.max(np.abs(np.asarray(got) - np.asarray(want)))) if np.size(got) else 0.0
     assert err <= tol, f"{name}: max deviation {err:.3e} > {tol:.1e}"
+
+
+def wait_until(pred: Callable[[], object], timeout: float = 10.0) -> bool:
+    """Poll ``pred`` until it is true or ``timeout`` seconds pass (server-side state that a
+    session's loop or a browser updates asynchronously)."""
+    end = time.time() + timeout
+    while time.time() < end:
+        if pred():
+            return True
+        time.sleep(0.05)
+    return False

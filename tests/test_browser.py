@@ -17,6 +17,7 @@ from PIL import Image
 from app.viewer import Viewer
 
 from .browser_helpers import canvas_png, dismiss_notifications, number_input, open_viewer, set_number, slider_disabled
+from .helpers import wait_until
 
 pytestmark = pytest.mark.browser
 
@@ -26,12 +27,7 @@ def _img(png: bytes) -> np.ndarray:
 
 
 def _wait(pred, timeout: float = 15.0) -> bool:  # type: ignore[no-untyped-def]
-    end = time.time() + timeout
-    while time.time() < end:
-        if pred():
-            return True
-        time.sleep(0.05)
-    return False
+    return wait_until(pred, timeout)
 
 
 def _session_for_new_page(viewer: Viewer, browser):  # type: ignore[no-untyped-def]

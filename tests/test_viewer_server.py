@@ -21,15 +21,11 @@ from app.session import Session
 from app.viewer import Viewer
 
 from .conftest import free_port
+from .helpers import wait_until
 
 
 def _wait(pred, timeout: float = 10.0) -> bool:  # type: ignore[no-untyped-def]
-    end = time.time() + timeout
-    while time.time() < end:
-        if pred():
-            return True
-        time.sleep(0.05)
-    return False
+    return wait_until(pred, timeout)
 
 
 def _session_threads() -> list[str]:
