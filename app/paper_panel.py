@@ -24,9 +24,10 @@ CHARTED = tuple(n for n in FIGURE_NAMES if n != "fig5_small_circle_u_v")
 
 @dataclass(frozen=True)
 class PaperContent:
-    table: Table
+    table: Table | None
     figures: list[FigureSpec]
     is_paper: bool
+    message: str = ""  # why there is no table (e.g. the motion is singular within a period)
 
 
 def compute_paper_content(setup: Setup, paper_setup: Setup) -> PaperContent:
@@ -34,7 +35,10 @@ def compute_paper_content(setup: Setup, paper_setup: Setup) -> PaperContent:
     if setup == paper_setup:
         return PaperContent(paper_table(), paper_figures(n_curve=201, n_points=13), True)
     preset = Preset(name="current", title="current case", explanation="", setup=setup, path=Path("."))
-    return PaperContent(preset_table(preset), preset_figures(preset, n_curve=201, n_points=13), False)
+    try:
+        return PaperContent(preset_table(preset), preset_figures(preset, n_curve=201, n_points=13), False)
+    except ValueError as err:  # e.g. SingularMotion within the period the table spans
+        return PaperContent(None, [], False, message=str(err))
 
 
 def table_markdown(table: Table) -> str:
@@ -98,6 +102,10 @@ class PaperPanel:
         )
 
     def show(self, content: PaperContent) -> None:
+        if content.table is None:
+            self.md_title.content = f"**No table and figures for the current case:** {content.message}"
+            self.md_table.content = ""
+            return
         t = content.table
         self.md_title.content = (
             "**Section 6 table, recomputed** (the paper's printed values beside)"

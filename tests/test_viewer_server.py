@@ -283,3 +283,35 @@ def test_export_trajectory_and_preset(viewer: Viewer, tmp_path) -> None:  # type
         assert "Exported" in s.status
     finally:
         c.close()
+
+
+def test_random_control_storm_never_kills_the_session(viewer: Viewer) -> None:
+    """150 random changes of every control, in range, at its limits, NaN and huge: the
+    session keeps animating a finite motion and reports (never raises) what it refused."""
+    import random
+
+    from app.session import CONTROLS
+    from app.setup import FIELD_RANGES
+
+    c, s = _one_session(viewer)
+    rng = random.Random(7)
+    try:
+        for _ in range(150):
+            key = rng.choice([*CONTROLS, "model", "preset", "speed", "eps", "trail", "time"])
+            if key == "model":
+                value: object = rng.choice(["gyroscope", "incompressible"])
+            elif key == "preset":
+                value = rng.choice([p.title for p in s.presets.values()])
+            elif key in FIELD_RANGES:
+                lo, hi = FIELD_RANGES[key]
+                value = rng.choice([rng.uniform(lo, hi), lo, hi, math.nan, 1e9, -1e9])
+            else:
+                value = rng.choice([rng.uniform(0, 3), math.nan, 1e9])
+            s.set_control(key, value)
+            time.sleep(0.01)
+        frames = s.frames
+        assert _wait(lambda: s.frames > frames + 10)
+        assert s.alive and not s.errors, list(s.errors)
+        assert np.all(np.isfinite(s.motion.traj.position)) and s.status
+    finally:
+        c.close()
