@@ -534,7 +534,7 @@ class Session:
         k = max(1, len(tr) // 300)
         self.gui_plot_angles.data = (tr.t[::k], np.degrees(tr.u[::k]), np.degrees(tr.v[::k]), np.degrees(tr.alpha[::k]))
         e = tr.energy
-        e0 = e[0]
+        e0 = m.constants.energy  # E of the state at t = 0 (eq55 / eq74)
         drift = (e - e0) / (abs(e0) if e0 != 0 else 1.0)
         self.gui_plot_energy.data = (tr.t[::k], drift[::k])
         c = m.constants
@@ -542,7 +542,7 @@ class Session:
         self.gui_orbit.content = (
             f"**Orbit** x ∈ [{lo:.4f}, {hi:.4f}] (u ∈ [{math.degrees(math.acos(-lo)):.2f}°, "
             f"{math.degrees(math.acos(-hi)):.2f}°]), period {m.period:.5g}  \n"
-            f"E = {c.energy:.6g}, split {c.split:.3f}, C1 = {math.sqrt(max(c.C1sq, 0)):.4g}, "
+            f"E = {c.energy:.6g}, split {(c.split if c.energy else math.inf):.3f}, C1 = {math.sqrt(max(c.C1sq, 0)):.4g}, "
             f"A1 = {c.A1:.4g}, A2 = {c.A2:.4g}, A3 = {c.A3:.4g}  \n"
             f"reference meridian v = {math.degrees(m.reference_v):.2f}°  \n"
             f"<small>{m.traj.method}</small>"
