@@ -542,7 +542,8 @@ class Session:
         self.gui_orbit.content = (
             f"**Orbit** x ∈ [{lo:.4f}, {hi:.4f}] (u ∈ [{math.degrees(math.acos(-lo)):.2f}°, "
             f"{math.degrees(math.acos(-hi)):.2f}°]), period {m.period:.5g}  \n"
-            f"E = {c.energy:.6g}, split {(c.split if c.energy else math.inf):.3f}, C1 = {math.sqrt(max(c.C1sq, 0)):.4g}, "
+            f"E = {c.energy:.6g}, split {(c.split if c.energy else math.inf):.3f}, "
+            f"C1 = {math.sqrt(max(c.C1sq, 0)):.4g}, "
             f"A1 = {c.A1:.4g}, A2 = {c.A2:.4g}, A3 = {c.A3:.4g}  \n"
             f"reference meridian v = {math.degrees(m.reference_v):.2f}°  \n"
             f"<small>{m.traj.method}</small>"
