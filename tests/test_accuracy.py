@@ -88,3 +88,16 @@ def test_angles_continuous() -> None:
     )
     assert np.max(np.abs(np.diff(traj.alpha))) < 0.05
     assert traj.alpha[-1] == pytest.approx(20 * math.pi, rel=1e-12)
+
+
+@pytest.mark.parametrize("rtol", [1e-6, 1e-8, 1e-10, 1e-12])
+def test_error_scales_with_requested_tolerance(rtol: float) -> None:
+    """scipy-style tolerance-scaled check: |error| / (rtol + rtol |y|) < 5 for every
+    coordinate over t in [0, 10] (the translation is exact, the internal part follows rtol;
+    observed ratios 0.15 ... 1.2)."""
+    t = np.linspace(0.0, 10.0, 101)
+    ref = integrate_eq56(GENERIC_PARAMS, GENERIC_STATE, t)
+    traj = ph.simulate(GENERIC_PARAMS, GENERIC_STATE, t, rtol=rtol)
+    for i, n in enumerate(COORDS):
+        ratio = np.max(np.abs(getattr(traj, n) - ref[:, i]) / (rtol + rtol * np.abs(ref[:, i])))
+        assert ratio < 5.0, f"{n}: error / tolerance = {ratio:.2f} at rtol {rtol:g}"

@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 import physics as ph
 from physics.reference import integrate_monopole
@@ -113,3 +115,23 @@ def test_A3_negative_falls_into_pole() -> None:
 
     y = integrate_eq56(params, s, [t_star * (1 - 1e-7)], "gyroscope", rtol=1e-12, atol=1e-12)
     assert 1 - abs(math.cos(y[0, 0])) < 1e-4
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    u=st.floats(0.3, 2.8),
+    v=st.floats(-3.0, 3.0),
+    p_u=st.floats(-1.5, 1.5),
+    p_alpha=st.floats(-2.0, 2.0),
+    through=st.sampled_from([+1, -1, 0]),
+    offset=st.sampled_from([0.0, 1e-9, 1e-6, 1e-3]),
+)
+def test_random_orbits_near_and_through_poles(u, v, p_u, p_alpha, through, offset) -> None:  # type: ignore[no-untyped-def]
+    """Random orbits whose barrier numerator at a pole is zero (through = +/-1: p_v =
+    -/+ p_alpha, plus a small offset) or generic (through = 0), kappa = 0: positions agree
+    with the chart-free monopole integration (DOP853, rtol 1e-13) to 1e-8 R over 8 time units."""
+    p_v = (-through * p_alpha + offset) if through else 0.37 * p_alpha + 0.2
+    s = ph.State(u=u, v=v, alpha=0.0, p_u=p_u, p_v=p_v, p_alpha=p_alpha)
+    assume(abs(p_u) + abs(p_v) + abs(p_alpha) > 0.2)  # a body that moves
+    t = np.linspace(-3.0, 5.0, 801)
+    assert _against_monopole(s, t) < 1e-8
