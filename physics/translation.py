@@ -61,18 +61,35 @@ def elementary_F(psi: ArrayLike, rho: float) -> Array:
 
 @dataclass(frozen=True)
 class _Pole:
-    """One pole's term of the partial fractions: 1 -/+ x = b + A cos(theta + shift)."""
+    """One pole's term of the partial fractions: 1 -/+ x = b + A cos(theta + shift), and
+    pm * int dpsi / (b + A cos psi) in the form its barrier N calls for:
+
+    - "circ" (N > 0, or N = 0 with a regular potential): the orbit stays off the pole or
+      passes through it; coef = pm / s and the continuous form of elementary_F;
+    - "log" (N < 0: an attractive pole, A > b): (2 / s') artanh(q tan(psi / 2)) with
+      s' = sqrt(A^2 - b^2), q = sqrt((A - b) / (A + b)), valid until the body falls in;
+    - "touch" (N = 0 with a singular potential, A = b): tan(psi / 2) / b, until it touches.
+    """
 
     b: float  # 1 - x_c (south) or 1 + x_c (north)
     shift: float  # +pi/2 (south) or -pi/2 (north)
     N: float  # barrier numerator at this pole
     K: float  # its kappa part
-    coef: float  # (p_v -/+ p_alpha) / s, finite at a regular passage
+    coef: float  # "circ": (p_v -/+ p_alpha) / s, finite at a regular passage; else p_v -/+ p_alpha
     rho: float
-    nearest: float  # 1 - x_max (south) or 1 + x_min (north), >= 0 when reachable only by passage
+    nearest: float  # 1 - x_max (south) or 1 + x_min (north); negative when the orbit overshoots it
+    kind: str = "circ"
+    s_log: float = 0.0
+    q: float = 0.0
 
     def F(self, theta: Array) -> Array:
-        return self.coef * elementary_F(theta + self.shift, self.rho)
+        psi = np.asarray(theta, dtype=float) + self.shift
+        if self.kind == "circ":
+            return self.coef * elementary_F(psi, self.rho)
+        half = np.tan(0.5 * (np.mod(psi + np.pi, 2 * np.pi) - np.pi))  # the window around psi = 0 (mod 2 pi)
+        if self.kind == "log":
+            return self.coef * (2.0 / self.s_log) * np.arctanh(np.clip(self.q * half, -1.0, 1.0))
+        return self.coef * half / self.b
 
 
 @dataclass(frozen=True)
@@ -129,21 +146,26 @@ class TranslationalMotion:
             (1.0 + x_c, -0.5 * math.pi, n_north, k1 + 2.0 * k2 + k3, p_v + p_alpha),
         ):
             s2 = N / A3  # = (1 -/+ x_max)(1 -/+ x_min), accurate: no cancellation
+            kind, s_log, q = "circ", 0.0, 0.0
+            nearest = s2 / (b + A) if b + A > 0.0 else 0.0
             if N > 0.0:
                 s = math.sqrt(s2)
                 coef = pm / s
-                nearest = s2 / (b + A) if b + A > 0.0 else 0.0
             elif N == 0.0 and K == 0.0:
                 s = 0.0  # regular passage through the pole: coef -> sign(pm) sqrt(A3)
                 coef = math.copysign(math.sqrt(A3), pm) if pm != 0.0 else math.sqrt(A3)
                 nearest = 0.0
+            elif N == 0.0:
+                s, coef, kind, nearest = 0.0, pm, "touch", 0.0  # touches a singular pole: see singular_times
             else:
-                s = 0.0  # the pole is reached with a singular barrier: see singular_times
-                coef = 0.0
-                nearest = 0.0
+                s, coef, kind = 0.0, pm, "log"  # falls into an attractive pole: see singular_times
+                s_log = math.sqrt(-s2)
+                q = math.sqrt(max(A - b, 0.0) / (A + b))
             rho = A / (b + s) if b + s > 0.0 else 0.0
             rho = min(1.0, max(-1.0, rho))
-            poles.append(_Pole(b=b, shift=shift, N=N, K=K, coef=coef, rho=rho, nearest=nearest))
+            poles.append(
+                _Pole(b=b, shift=shift, N=N, K=K, coef=coef, rho=rho, nearest=nearest, kind=kind, s_log=s_log, q=q)
+            )
         return cls(
             params=params,
             p_v=p_v,

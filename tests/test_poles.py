@@ -98,6 +98,29 @@ def test_falls_into_attractive_pole() -> None:
     assert np.all(np.isfinite(e.trajectory.position)) and e.trajectory.t.max() < e.t
 
 
+@pytest.mark.parametrize(
+    "kappa, state",
+    [
+        ((-0.3, 0.0, 0.1), ph.State(u=1.2, v=0.0, alpha=0.0, p_u=-0.8, p_v=0.1, p_alpha=0.2)),  # both poles attract
+        ((-0.5, 0.1, 0.0), ph.State(u=2.0, v=0.4, alpha=0.0, p_u=0.5, p_v=0.3, p_alpha=-0.4)),
+    ],
+)
+def test_motion_before_falling_into_a_pole_is_exact(kappa, state) -> None:  # type: ignore[no-untyped-def]
+    """Regression: with a negative barrier N the orbit's harmonic x overshoots the pole; the
+    partial-fraction term then has the logarithmic (artanh) form, and 1 -/+ x a negative
+    offset. An earlier version dropped that term (v, alpha and u off by up to 0.8 rad)."""
+    params = ph.Params(kappa=kappa)
+    with pytest.raises(ph.SingularMotion) as err:
+        ph.simulate(params, state, np.linspace(0.0, 10.0, 101), model="gyroscope")
+    t = np.linspace(0.0, err.value.t - 0.05, 60)  # up to shortly before the fall
+    from physics.reference import integrate_eq56
+
+    ref = integrate_eq56(params, state, t, "gyroscope")
+    traj = ph.simulate(params, state, t, model="gyroscope")
+    for i, name in enumerate(("u", "v", "alpha", "p_u")):
+        assert np.max(np.abs(getattr(traj, name) - ref[:, i])) < 1e-8, name
+
+
 def test_A3_negative_falls_into_pole() -> None:
     """A3 <= 0 (a strong negative kappa3): x is not oscillating; the body falls into a pole."""
     params = ph.Params(kappa=(0.0, 0.0, -2.0))
