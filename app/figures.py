@@ -34,7 +34,7 @@ from physics.reference import integrate_eq56
 from physics.translation import TranslationalMotion
 
 from .presets import Preset
-from .scene_data import ghost_state
+from .scene_data import ghost_state, reference_meridian
 
 __all__ = ["FIGURE_NAMES", "FigureSpec", "Series", "paper_figures", "preset_figures", "render_figures"]
 
@@ -195,8 +195,7 @@ def preset_figures(preset: Preset, n_curve: int = 301, n_points: int = 17) -> li
         params, state, setup.t_start + np.linspace(0.0, 2 * math.pi / tm.omega, 2 * n_points), model
     )
     v_loop, _ = tm.angles(t_loop)
-    t_min = (-0.5 * math.pi - tm.theta0) / tm.omega  # the paper's reference meridian: v at x_min
-    v_ref = float(np.degrees(tm.angles(np.array([t_min]))[0][0]))
+    v_ref = float(np.degrees(reference_meridian(tm, ph.simulate(params, state, t_loop, model))))
     name = preset.title
     return [
         FigureSpec(FIGURE_NAMES[0], f"{name}: t(x) of the geodesic from the same point and velocity (C3 = 0), eq69",

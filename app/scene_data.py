@@ -19,7 +19,7 @@ from physics.translation import TranslationalMotion
 from .geometry import body_axes, great_circle, time_colors
 from .setup import Setup
 
-__all__ = ["Motion", "Pose", "compute_motion", "ghost_state"]
+__all__ = ["Motion", "Pose", "compute_motion", "ghost_state", "reference_meridian"]
 
 Array = NDArray[np.float64]
 
@@ -92,6 +92,17 @@ class Motion:
         return Pose(t, n * self.setup.R, a1, a2, a3, float(lam), float(beta), i)
 
 
+def reference_meridian(tm: TranslationalMotion, traj: ph.Trajectory) -> float:
+    """The longitude of the reference geodesic (eq82b): the paper compares its geodetic with
+    the meridian through the orbit's turning point x_min (v = 0 there). When the orbit has
+    no such turning point (it falls into the north pole first), the sample nearest to the
+    north pole stands in."""
+    if tm.x_c - tm.A > -1.0 and tm.north.N >= 0.0:
+        t_min = (-0.5 * math.pi - tm.theta0) / tm.omega
+        return float(tm.angles(np.array([t_min]))[0][0])
+    return float(traj.v[int(np.argmin(traj.u))])
+
+
 def ghost_state(params: ph.Params, state: ph.State) -> ph.State:
     """The no-spin body from the same point with the same velocity (C3 = 0): p_alpha = 0
     and p_v + cos u p_alpha kept, so that du/dt and dv/dt are unchanged (eq47-eq48)."""
@@ -135,9 +146,7 @@ def compute_motion(setup: Setup, samples: int = 1500) -> Motion:
     except ph.SingularMotion:
         ghost = None  # the ghost would fall into a pole: do not show it
     tm = TranslationalMotion.from_state(params, state.u, state.v, state.p_u, state.p_v, state.p_alpha)
-    # the paper compares with the meridian through the orbit's turning point x_min (v = 0 there)
-    t_min = (-0.5 * math.pi - tm.theta0) / tm.omega
-    reference_v = float(tm.angles(np.array([t_min]))[0][0])
+    reference_v = reference_meridian(tm, traj)
     a1, a2, _ = body_axes(traj.u, traj.v, traj.alpha)
     g1 = g2 = None
     if ghost is not None:

@@ -58,6 +58,8 @@ CONTROLS: dict[str, tuple[str, float]] = {
 #: controls that only the incompressible model uses (disabled for the gyroscope)
 INCOMPRESSIBLE_ONLY = ("C4", "sigma1", "sigma2", "sigma3", "lam0")
 
+#: seconds the constants must stand still before the Paper tab is recomputed
+PAPER_DELAY = 0.6
 #: background work shared by all sessions (the Paper tab's table and figures)
 _WORKERS = ThreadPoolExecutor(max_workers=2, thread_name_prefix="geodetics-paper")
 
@@ -105,7 +107,9 @@ class Session:
         self.show_reference = True
         self._last: dict[tuple[int, str], Any] = {}
         self._echo: dict[str, deque[Any]] = {}
-        self._paper_job: Future[Any] | None = None
+        self._paper_job: tuple[int, Future[Any]] | None = None
+        self._paper_gen = 0
+        self._paper_due: float | None = None
         self.downloads: deque[tuple[str, bytes]] = deque(maxlen=8)  # (filename, content) sent
         self._trail = _Trail()
         self._ghost_trail = _Trail()
@@ -345,11 +349,7 @@ class Session:
         next_t = last = time.perf_counter()
         while not self._stop.is_set():
             now = time.perf_counter()
-            try:
-                self._tick(min(now - last, 0.1))  # playback follows the wall clock
-            except Exception as err:  # a control value must never kill the session
-                self.errors.append("".join(traceback.format_exception_only(err)).strip())
-                self._set_status(f"**Problem:** internal error, last valid motion kept: {err}")
+            self._tick(min(now - last, 0.1))  # playback follows the wall clock
             last = now
             next_t += period
             delay = next_t - time.perf_counter()
@@ -360,26 +360,29 @@ class Session:
                 self._wake.clear()
                 next_t = time.perf_counter()
 
+    def _guarded(self, stage: str, fn: Any, *args: Any) -> None:
+        """Run one stage of a frame; an error is reported and the other stages still run
+        (a control value, or a bug in one part, must never stop the animation)."""
+        try:
+            fn(*args)
+        except Exception as err:
+            self.errors.append(f"{stage}: " + "".join(traceback.format_exception_only(err)).strip())
+            self._set_status(f"**Problem:** internal error in {stage}, last valid motion kept: {err}")
+
     def _tick(self, dt: float) -> None:
         """One frame: apply the recorded changes, advance playback by dt (seconds), draw."""
         with self._lock:
             changes, self._pending = self._pending, {}
             since, self._pending_since = self._pending_since, None
         if changes:
-            self._apply(changes, since)
-        job = self._paper_job
-        if job is not None and job.done():
-            self._paper_job = None
-            try:
-                self.paper_panel.show(job.result())
-            except Exception as err:  # the Paper tab must not take the session down
-                self.errors.append(f"paper tab: {err}")
+            self._guarded("applying a change", self._apply, changes, since)
+        self._guarded("the Paper tab", self._update_paper_tab)
         if self.playing:
             self.t_play += dt * self.speed
             if self.t_play > self.motion.t1:
                 self.t_play = self.motion.t0
                 self._hide_trails()
-        self._draw()
+        self._guarded("drawing", self._draw)
 
     def _apply(self, changes: dict[str, Any], since: float | None) -> None:
         rebuild = False
@@ -550,7 +553,10 @@ class Session:
         )
         self._e0 = float(e0)
         self._energy = e
-        self._paper_job = _WORKERS.submit(compute_paper_content, m.setup, self.presets["paper"].setup)
+        # the Paper tab follows once the constants have stood still for a moment, in the
+        # background, so that dragging a slider never waits for (or competes with) it
+        self._paper_gen += 1
+        self._paper_due = time.perf_counter() + PAPER_DELAY
 
     def _set_status(self, text: str) -> None:
         self.status = text
@@ -703,6 +709,21 @@ class Session:
             mom += f", p_β = {tr.p_beta[i]:.6g}"
         rows.append(mom + " (drift 0: exact constants)")
         self.gui_readout.content = "  \n".join(rows)
+
+    def _update_paper_tab(self) -> None:
+        job = self._paper_job
+        if job is not None and job[1].done():
+            self._paper_job = None
+            gen, future = job
+            if gen == self._paper_gen:  # not superseded by a newer motion meanwhile
+                try:
+                    self.paper_panel.show(future.result())
+                except Exception as err:  # the Paper tab must not take the session down
+                    self.errors.append(f"paper tab: {err}")
+        if self._paper_job is None and self._paper_due is not None and time.perf_counter() >= self._paper_due:
+            self._paper_due = None
+            future = _WORKERS.submit(compute_paper_content, self.motion.setup, self.presets["paper"].setup)
+            self._paper_job = (self._paper_gen, future)
 
     # -- export ------------------------------------------------------------------------
     def _export_csv(self) -> None:
