@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
@@ -73,13 +73,6 @@ class Trajectory:
         e = np.asarray(e_tr + e_int, dtype=float)
         e.setflags(write=False)
         return e
-
-    def head(self, n: int) -> Trajectory:
-        """The first ``n`` samples."""
-        values = {f.name: getattr(self, f.name) for f in fields(self) if f.init}
-        for name in COLUMNS:
-            values[name] = values[name][:n]
-        return Trajectory(**values)
 
     def as_dict(self) -> dict[str, Array]:
         """Columns by name (coordinates, momenta)."""
