@@ -63,13 +63,12 @@ class Trajectory:
 
     @cached_property
     def energy(self) -> Array:
-        """H along the trajectory (eq55 or eq74)."""
-        e_tr = translational_energy(
-            self.params, self.u, self.p_u, self.p_v[0] if len(self) else 0.0, self.p_alpha[0] if len(self) else 0.0
-        )
+        """H along the trajectory (eq55 or eq74), computed once."""
         if not len(self):
             return np.empty(0)
-        e_int = internal_energy(self.params, self.lam, self.p_lam, self.p_alpha[0], self.p_beta[0], self.model)
+        p_v, p_a, p_b = self.p_v[0], self.p_alpha[0], self.p_beta[0]
+        e_tr = translational_energy(self.params, self.u, self.p_u, p_v, p_a)
+        e_int = internal_energy(self.params, self.lam, self.p_lam, p_a, p_b, self.model)
         e = np.asarray(e_tr + e_int, dtype=float)
         e.setflags(write=False)
         return e
