@@ -115,10 +115,6 @@ def render(table: Table, fmt: str = "text") -> str:
         lines.append([f"{ROW_LABELS[r]}", *[_fmt(r, x) for x in table.rows[r]]])
         if table.printed is not None:
             lines.append([f"{ROW_LABELS[r]} (paper)", *[f"{x:g}" for x in table.printed[r]]])
-    if table.printed is not None:
-        extra = ["max |computed - paper|", "reproduced to the printed digits"]
-    else:
-        extra = []
     if fmt == "csv":
         buf = io.StringIO()
         w = csv.writer(buf)
@@ -130,12 +126,7 @@ def render(table: Table, fmt: str = "text") -> str:
         out = [f"**{table.title}**", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
         out += ["| " + " | ".join(line) + " |" for line in lines]
         if table.printed is not None:
-            out.append("")
-            for r in ROWS:
-                out.append(
-                    f"- {ROW_LABELS[r]}: {extra[0]} = {table.deviation(r):.4g}; "
-                    f"{extra[1]}: {'yes' if table.reproduces(r) else 'NO'}"
-                )
+            out += ["", *(f"- {label}: {summary}" for label, summary in _summaries(table, "; "))]
         return "\n".join(out) + "\n"
     widths = [max(len(line[i]) for line in [header, *lines]) for i in range(len(header))]
     text = [table.title, ""]
@@ -146,10 +137,17 @@ def render(table: Table, fmt: str = "text") -> str:
             )
         )
     if table.printed is not None:
-        text.append("")
-        for r in ROWS:
-            text.append(
-                f"{ROW_LABELS[r]:<12} {extra[0]} = {table.deviation(r):.4g}   "
-                f"{extra[1]}: {'yes' if table.reproduces(r) else 'NO'}"
-            )
+        text += ["", *(f"{label:<12} {summary}" for label, summary in _summaries(table, "   "))]
     return "\n".join(text) + "\n"
+
+
+def _summaries(table: Table, sep: str) -> list[tuple[str, str]]:
+    """(row label, "max |computed - paper| = ...{sep}reproduced to the printed digits: yes/NO")."""
+    return [
+        (
+            ROW_LABELS[r],
+            f"max |computed - paper| = {table.deviation(r):.4g}{sep}"
+            f"reproduced to the printed digits: {'yes' if table.reproduces(r) else 'NO'}",
+        )
+        for r in ROWS
+    ]
