@@ -148,7 +148,7 @@ def _as_traj(like: ph.Trajectory, y: np.ndarray, model: str) -> ph.Trajectory:
     )
     cols = {n: getattr(like, n) for n in ph.trajectory.COLUMNS}
     cols.update({n: y[:, i] for i, n in enumerate(names)})
-    return ph.Trajectory(**cols, params=like.params, model=model, method="DOP853 on eq56")
+    return ph.Trajectory(**cols, params=like.params, model=model, method="numerical: DOP853 on eq56")
 
 
 def preset_figures(preset: Preset, n_curve: int = 301, n_points: int = 17) -> list[FigureSpec]:

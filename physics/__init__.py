@@ -23,6 +23,7 @@ Conventions (the single place where they are written down; README repeats them):
   through a pole (the chart must), while the position on the sphere stays smooth.
 """
 
+from .batch import BatchTrajectory, simulate_batch
 from .constants import Constants, constants
 from .errors import SingularMotion
 from .frames import body_frame, frame, position
@@ -34,6 +35,7 @@ from .trajectory import Trajectory
 
 __all__ = [
     "MODELS",
+    "BatchTrajectory",
     "Constants",
     "Feasibility",
     "Params",
@@ -49,6 +51,7 @@ __all__ = [
     "internal_feasibility",
     "position",
     "simulate",
+    "simulate_batch",
     "translational_energy",
     "translational_feasibility",
 ]

@@ -3,9 +3,12 @@
 Method: the translational motion (u, v, p_u and the translational part of alpha) is the
 exact closed form of :mod:`physics.translation`, regular through pole passages and free of
 drift however long the run; p_v, p_alpha, p_beta are exact constants. The internal motion
-of the incompressible body (lam, p_lam, beta and the internal part of alpha) is integrated
-by DOP853 (:mod:`physics.internal`), with the collapse time taken from the exact quadrature
-eq70. The gyroscope's internal part is alpha_int = p_alpha t / I (eq76), exact.
+of the incompressible body (lam, p_lam, beta and the internal part of alpha) is, by
+default, the exact solution in Jacobi elliptic functions (:mod:`physics.jacobi`,
+:mod:`physics.internal_exact`), with the exact collapse time; ``method="numerical"``
+integrates it by DOP853 instead (:mod:`physics.internal`), which is also the fallback where
+the cubic P of eq70 has no Jacobi form (C5^2 = 0 exactly, or a triple root). The
+gyroscope's internal part is alpha_int = p_alpha t / I (eq76), exact.
 """
 
 from __future__ import annotations
@@ -18,12 +21,17 @@ from numpy.typing import ArrayLike, NDArray
 from .errors import SingularMotion
 from .hamiltonian import translational_energy
 from .internal import InternalMotion
+from .internal_exact import ExactInternal
+from .jacobi import UNSUPPORTED, JacobiForms
 from .params import Params, State, check_model
 from .reference import integrate_eq56
 from .trajectory import Trajectory
 from .translation import TranslationalMotion
 
-__all__ = ["check_times", "simulate"]
+__all__ = ["METHODS", "check_times", "simulate"]
+
+#: the ways simulate() may take the internal motion
+METHODS = ("auto", "exact", "numerical")
 
 Array = NDArray[np.float64]
 
@@ -49,16 +57,22 @@ def simulate(
     times: ArrayLike,
     model: str = "incompressible",
     *,
+    method: str = "auto",
     rtol: float = 1e-12,
 ) -> Trajectory:
     """The motion from ``state`` (at t = 0) sampled at ``times`` (may start below 0).
 
     model: "incompressible" (eq55-eq58) or "gyroscope" (eq74-eq76, lam = beta = 0).
-    rtol: relative tolerance of the internal-motion integration (incompressible only).
+    method: "exact" (elliptic functions; ValueError where P has no Jacobi form),
+    "numerical" (DOP853) or "auto" (exact wherever it applies); trajectory.method says
+    which was used.
+    rtol: relative tolerance of the numerical internal integration.
     Raises ValueError for bad input and :class:`SingularMotion` (with the samples before
     the singularity) when the motion falls into a pole or collapses into lam = 0.
     """
     check_model(model)
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     t = check_times(times)
     if not (1e-15 <= rtol <= 1e-3):
         raise ValueError(f"rtol must lie in [1e-15, 1e-3], got {rtol!r}")
@@ -84,9 +98,27 @@ def simulate(
 
     # -- internal part -----------------------------------------------------------------
     im = None
+    exact: JacobiForms | None = None
     if model == "incompressible":
         im = InternalMotion.from_state(params, state.lam, state.p_lam, state.p_alpha, state.p_beta)
-        c_lo, c_hi = im.collapse_times()
+        if method != "numerical":
+            forms = JacobiForms.from_constants(
+                params.I, im.C5sq, im.B1, im.B2, params.sigma[0],
+                math.cosh(2.0 * state.lam), math.sinh(2.0 * state.lam) * state.p_lam,
+            )  # fmt: skip
+            if forms.form[0] == UNSUPPORTED:
+                if method == "exact":
+                    raise ValueError(
+                        "method='exact' needs a Jacobi form of P(y) (eq70): here C5^2 = 0 or P has a "
+                        "triple root; use method='numerical' or 'auto'"
+                    )
+            else:
+                exact = forms
+        if exact is not None:
+            lo_, hi_ = exact.time_bounds()
+            c_lo, c_hi = float(lo_[0]), float(hi_[0])
+        else:
+            c_lo, c_hi = im.collapse_times()
         collapse = (
             "the body collapses into lambda = 0: the barrier (p_alpha + p_beta)^2 + sigma2 = "
             f"{(state.p_alpha + state.p_beta) ** 2 + params.sigma[1]:.6g} is negative"
@@ -98,7 +130,7 @@ def simulate(
 
     inside = (t > t_lo) & (t < t_hi)
     ts = t[inside]
-    traj = _evaluate(params, state, ts, model, tm, im, rtol)
+    traj = _evaluate(params, state, ts, model, tm, im, exact, rtol)
     if len(traj) < t.size:
         late = t.max() >= t_hi
         t_sing, kind, reason = (t_hi, kind_hi, reason_hi) if late else (t_lo, kind_lo, reason_lo)
@@ -119,6 +151,7 @@ def _evaluate(
     model: str,
     tm: TranslationalMotion,
     im: InternalMotion | None,
+    exact: JacobiForms | None,
     rtol: float,
 ) -> Trajectory:
     n = ts.size
@@ -130,7 +163,17 @@ def _evaluate(
         lam = beta = p_lam = np.zeros(n)
         p_beta = np.zeros(n)
         alpha = state.alpha + alpha_tr + state.p_alpha * ts / params.I
-        method = "closed form (eq69-eq72, eq76)"
+        method = "exact: closed form (eq69-eq72, eq76)"
+    elif exact is not None:
+        if n:
+            sol = ExactInternal.solve(exact, state.p_alpha, state.p_beta, float(ts[0]), float(ts[-1]))
+            lam, p_lam, alpha_int, beta_int = (x[0] for x in sol.evaluate(ts))
+        else:
+            lam = p_lam = alpha_int = beta_int = np.zeros(0)
+        alpha = state.alpha + alpha_tr + alpha_int
+        beta = state.beta + beta_int
+        p_beta = state.p_beta * const
+        method = "exact: closed form translation (eq69-eq72) + Jacobi elliptic internal motion (eq70, eq72, eq73)"
     else:
         lam, p_lam, alpha_int, beta_int = im.evaluate(ts, rtol=rtol, atol=rtol)
         ok = np.isfinite(lam)
@@ -143,7 +186,7 @@ def _evaluate(
         alpha = state.alpha + alpha_tr + alpha_int
         beta = state.beta + beta_int
         p_beta = state.p_beta * const
-        method = f"closed form translation (eq69-eq72) + DOP853 internal motion (rtol={rtol:g})"
+        method = f"numerical: closed form translation (eq69-eq72) + DOP853 internal motion (rtol={rtol:g})"
     return Trajectory(
         t=ts,
         u=u,
@@ -228,7 +271,7 @@ def _falls_into_pole_A3(params: Params, state: State, t: Array, model: str) -> T
             p_beta=y[:, 8],
             p_lam=y[:, 9],
         )
-    traj = Trajectory(t=ts_safe, params=params, model=model, method="DOP853 on eq56 (A3 <= 0)", **cols)
+    traj = Trajectory(t=ts_safe, params=params, model=model, method="numerical: DOP853 on eq56 (A3 <= 0)", **cols)
     if n == t.size:
         return traj
     t_sing = t_hi if t.max() >= t_hi else t_lo
