@@ -89,7 +89,11 @@ def simulate_batch(
     for s in states:
         if model == "incompressible" and not s.lam > 0.0:
             raise ValueError(f"lam must be > 0 for the incompressible model, got {s.lam!r}")
-        A3 = 2.0 * mR2 * float(translational_energy(params, s.u, s.p_u, s.p_v, s.p_alpha)) + s.p_alpha**2 + params.kappa[2]
+        A3 = (
+            2.0 * mR2 * float(translational_energy(params, s.u, s.p_u, s.p_v, s.p_alpha))
+            + s.p_alpha**2
+            + params.kappa[2]
+        )
         if not (A3 > 0.0 and math.isfinite(A3)):
             tms.append(None)
             continue
@@ -100,7 +104,10 @@ def simulate_batch(
     # -- internal part: Jacobi forms of all regular bodies at once -----------------------
     if model == "incompressible" and fast.any():
         idx = np.flatnonzero(fast)
-        ims = [InternalMotion.from_state(params, states[i].lam, states[i].p_lam, states[i].p_alpha, states[i].p_beta) for i in idx]
+        ims = [
+            InternalMotion.from_state(params, states[i].lam, states[i].p_lam, states[i].p_alpha, states[i].p_beta)
+            for i in idx
+        ]
         lam0 = np.array([states[i].lam for i in idx])
         plam0 = np.array([states[i].p_lam for i in idx])
         forms = JacobiForms.from_constants(
@@ -175,7 +182,12 @@ def simulate_batch(
 
 
 def _translation_stacked(
-    params: Params, tms: list[TranslationalMotion], alpha0: Array, t: Array, rows: NDArray[np.intp], col: dict[str, Array]
+    params: Params,
+    tms: list[TranslationalMotion],
+    alpha0: Array,
+    t: Array,
+    rows: NDArray[np.intp],
+    col: dict[str, Array],
 ) -> None:
     """u, v, alpha_tr, p_u, p_v, p_alpha of bodies whose poles are both of the regular
     ("circ") kind, as (len(tms), T) arrays written into ``col`` at ``rows``."""

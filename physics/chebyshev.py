@@ -57,7 +57,7 @@ def antiderivative_matrix(degree: int) -> Array:
 
 def basis(x: Array, n: int) -> Array:
     """T_0(x) .. T_{n-1}(x), shape x.shape + (n,), by the three-term recurrence."""
-    out = np.empty(x.shape + (n,))
+    out = np.empty((*x.shape, n))
     out[..., 0] = 1.0
     if n > 1:
         out[..., 1] = x

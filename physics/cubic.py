@@ -40,8 +40,8 @@ def cubic_roots(a: Array, b: Array, c: Array, d: Array) -> tuple[Array, Array, A
     q = 2.0 * B**3 / 27.0 - B * C / 3.0 + D
     disc = (q / 2.0) ** 2 + (p / 3.0) ** 3  # < 0: three distinct real roots
     real3 = disc <= 0.0
-    roots = np.full(a.shape + (3,), np.nan)
-    pair = np.full(a.shape + (2,), np.nan)
+    roots = np.full((*a.shape, 3), np.nan)
+    pair = np.full((*a.shape, 2), np.nan)
     with np.errstate(invalid="ignore", divide="ignore"):
         # three real roots (p <= 0 here)
         m = 2.0 * np.sqrt(np.maximum(-p / 3.0, 0.0))

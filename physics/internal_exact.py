@@ -67,8 +67,8 @@ class ExactInternal:
         t_max: ArrayLike,
     ) -> ExactInternal:
         """Tabulate the bodies of ``forms`` so that any time in [t_min, t_max] (floats, or
-        arrays (N,) of per-body windows) can be evaluated. Raises ValueError if a body has no Jacobi form or if the window reaches a
-        collapse (see :meth:`JacobiForms.time_bounds`)."""
+        arrays (N,) of per-body windows) can be evaluated. Raises ValueError if a body has
+        no Jacobi form or if its window reaches a collapse (see JacobiForms.time_bounds)."""
         n = forms.form.size
         if np.any(forms.form == UNSUPPORTED):
             raise ValueError("the internal motion has no Jacobi form (C5^2 = 0 or a triple root of P)")
@@ -193,7 +193,7 @@ class ExactInternal:
         runs = np.flatnonzero(np.diff(p)) + 1
         if runs.size < 64:  # few runs of equal pieces (one body, sorted times): small matmuls
             vals = np.empty((p.size, 4))
-            for lo, hi in zip(np.r_[0, runs], np.r_[runs, p.size]):
+            for lo, hi in zip(np.r_[0, runs], np.r_[runs, p.size], strict=False):
                 vals[lo:hi] = B[lo:hi] @ self.coef[p[lo]]
         else:
             vals = np.einsum("sk,skf->sf", B, self.coef[p])
@@ -296,7 +296,7 @@ def _pieces(
     hi = np.maximum(u_a, u_b)[:, None] + 0.0 * s_
     un = np.clip(guess, lo, hi)
     inner = np.s_[:, 1:-1]
-    u_in, z_in, dz_in = _newton_nodes(
+    _u_in, z_in, dz_in = _newton_nodes(
         forms, bn[inner].ravel(), tn[inner].ravel(), lo[inner].ravel(), hi[inner].ravel(), un[inner].ravel()
     )
     sg, om = forms.sgn[b][:, None], forms.omega[b][:, None]

@@ -36,7 +36,7 @@ from scipy.special import ellipeinc, ellipj, ellipk, ellipkinc
 
 from .cubic import cubic_roots
 
-__all__ = ["BOUNDED", "ESCAPE", "ONE_ROOT", "REST", "JacobiForms", "UNSUPPORTED"]
+__all__ = ["BOUNDED", "ESCAPE", "ONE_ROOT", "REST", "UNSUPPORTED", "JacobiForms"]
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -246,7 +246,9 @@ class JacobiForms:
                 un = ua - f / fp
             bad = ~np.isfinite(un) | (un < lo_a) | (un > hi_a)
             span_ok = np.isfinite(lo_a) & np.isfinite(hi_a)
-            widen = np.where(np.isfinite(lo_a), lo_a + 2.0 * (np.abs(ua - lo_a) + 1.0), hi_a - 2.0 * (np.abs(hi_a - ua) + 1.0))
+            widen = np.where(
+                np.isfinite(lo_a), lo_a + 2.0 * (np.abs(ua - lo_a) + 1.0), hi_a - 2.0 * (np.abs(hi_a - ua) + 1.0)
+            )
             un = np.where(bad, np.where(span_ok, 0.5 * (lo_a + hi_a), widen), un)
             un = np.where(np.isfinite(ua) & ~np.isfinite(un), ua, un)
             # Newton converges quadratically: a step below 1e-9 leaves an error far below eps
