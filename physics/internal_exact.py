@@ -248,7 +248,7 @@ def _newton_nodes(
     go to the safeguarded :meth:`JacobiForms.u_of_t`."""
     c = forms.I[b] * forms.sgn[b] / (2.0 * forms.omega[b])
     G0 = forms.G0[b]
-    tol = 1e-11 * np.maximum(1.0, np.abs(u))
+    tol = 1e-13 * np.maximum(1.0, np.abs(u))
     for _ in range(6):
         z, dz, G = forms.z(b, u)
         f = c * (G - G0) - t
@@ -256,7 +256,7 @@ def _newton_nodes(
         step = f / fp
         step = step / (1.0 - 0.5 * step * fpp / fp)
         if np.all(np.abs(step) <= tol):
-            # Halley converges cubically: after a step below 1e-11 the error is far below eps; the
+            # Halley converges cubically: after a step below 1e-13 the error is far below eps; the
             # closed form at the new point is the one here moved by the step (Taylor)
             return np.clip(u - step, lo, hi), z - step * dz, dz
         u = np.clip(u - step, lo, hi)

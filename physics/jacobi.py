@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.special import ellipeinc, ellipj, ellipk, ellipkinc
+from scipy.special import ellipj, ellipk, elliprd, elliprf
 
 from .cubic import cubic_roots
 
@@ -257,6 +257,35 @@ class JacobiForms:
             u[ia], lo[ia], hi[ia] = un, lo_a, hi_a
             active[ia[done]] = False
         return u
+
+
+def ellipkinc(phi: Array, m: Array) -> Array:
+    """F(phi | m) through Carlson's R_F, for any real phi (F(phi + k pi) = F(phi) + 2 k K).
+
+    scipy.special.ellipkinc / ellipeinc return wrong values at isolated points (e.g.
+    phi = 0.6298331994776907, m = 0.29576192280816754 gives 0.8557 instead of 0.6418);
+    the symmetric integrals do not."""
+    phi, m = np.broadcast_arrays(np.asarray(phi, dtype=float), np.asarray(m, dtype=float))
+    k = np.where(m < 1.0, np.round(phi / np.pi), 0.0)
+    r = phi - k * np.pi
+    s, c = np.sin(r), np.cos(r)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inc = s * elliprf(c * c, 1.0 - m * s * s, 1.0)
+        full = np.where(k != 0.0, 2.0 * k * elliprf(0.0, 1.0 - m, 1.0), 0.0)
+    return inc + full
+
+
+def ellipeinc(phi: Array, m: Array) -> Array:
+    """E(phi | m) through Carlson's R_F and R_D, for any real phi (E(phi + k pi) = E(phi) + 2 k E)."""
+    phi, m = np.broadcast_arrays(np.asarray(phi, dtype=float), np.asarray(m, dtype=float))
+    k = np.where(m < 1.0, np.round(phi / np.pi), 0.0)
+    r = phi - k * np.pi
+    s, c = np.sin(r), np.cos(r)
+    d = 1.0 - m * s * s
+    inc = s * elliprf(c * c, d, 1.0) - (m / 3.0) * s**3 * elliprd(c * c, d, 1.0)
+    with np.errstate(invalid="ignore"):
+        full = np.where(k != 0.0, 2.0 * k * (elliprf(0.0, 1.0 - m, 1.0) - (m / 3.0) * elliprd(0.0, 1.0 - m, 1.0)), 0.0)
+    return inc + full
 
 
 def _form_values(form: int, r1: Array, D: Array, Dt: Array, m: Array, u: Array) -> tuple[Array, Array, Array]:

@@ -1,0 +1,249 @@
+"""The exact internal motion (Jacobi elliptic functions, eq70-eq73) against independent methods.
+
+Reference: DOP853 at rtol = atol = 1e-13 on Hamilton's equations of the lambda terms of
+eq55 (physics.internal), whose own error over these spans is ~1e-11; the issue's bar is
+1e-9, which leaves a factor ~100. Regimes are built from the potential
+V(lam) = sigma1 / (2 I y) + S2 / (8 I sinh^2) + S3 / (8 I cosh^2) of eq55.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+from scipy.optimize import minimize_scalar
+
+import physics as ph
+from physics.internal import InternalMotion, P_roots, t_of_y
+from physics.internal_exact import ExactInternal
+from physics.jacobi import BOUNDED, ESCAPE, ONE_ROOT, REST, UNSUPPORTED, JacobiForms
+
+TOL = 1e-9
+
+
+def forms_of(params: ph.Params, lam: float, p_lam: float, p_a: float, p_b: float) -> tuple[JacobiForms, InternalMotion]:
+    im = InternalMotion.from_state(params, lam, p_lam, p_a, p_b)
+    fo = JacobiForms.from_constants(
+        params.I, im.C5sq, im.B1, im.B2, params.sigma[0], math.cosh(2 * lam), math.sinh(2 * lam) * p_lam
+    )
+    return fo, im
+
+
+def compare(params: ph.Params, lam: float, p_lam: float, p_a: float, p_b: float, t: np.ndarray) -> float:
+    """Largest deviation of (lam, p_lam, alpha_int, beta) between exact and DOP853, scaled
+    by max(1, |value|) (p_lam grows without bound towards a collapse)."""
+    fo, im = forms_of(params, lam, p_lam, p_a, p_b)
+    sol = ExactInternal.solve(fo, p_a, p_b, t[0], t[-1])
+    ex = sol.evaluate(t)
+    nu = im.evaluate(t, rtol=1e-13, atol=1e-13)
+    return max(float(np.max(np.abs(e[0] - n) / np.maximum(1.0, np.abs(n)))) for e, n in zip(ex, nu, strict=True))
+
+
+GEN = ph.Params(m=1.2, R=0.9, I=0.8, kappa=(0.05, 0.03, 0.1), sigma=(0.2, 0.15, 0.1))
+BOUND = ph.Params(m=1.0, R=1.0, I=1.0, kappa=(0, 0, 0), sigma=(-3.0, 0.05, 0.0))
+COLLAPSE = ph.Params(m=1.0, R=1.0, I=1.0, kappa=(0, 0, 0), sigma=(0.0, -0.9, 0.0))
+ONE = ph.Params(m=1.0, R=1.0, I=1.0, kappa=(0, 0, 0), sigma=(-2.3, 1.0, 0.9))
+ONE_C = ph.Params(m=1.0, R=1.0, I=1.0, kappa=(0, 0, 0), sigma=(-1.1, -0.1, 2.3))
+WELL = ph.Params(m=1.0, R=1.0, I=1.0, kappa=(0, 0, 0), sigma=(-2.0, 0.05, 6.0))  # a local min and a local max
+
+
+def V(params: ph.Params, lam: float) -> float:
+    return float(ph.internal_energy(params, lam, 0.0, 0.0, 0.0))
+
+
+@pytest.mark.parametrize(
+    "params, lam, p_lam, p_a, p_b, form, span",
+    [
+        (GEN, 0.5, 0.2, 0.6, -0.3, ESCAPE, (-8.0, 12.0)),  # escape to infinity, through the turning point
+        (GEN, 0.5, -0.2, 0.6, -0.3, ESCAPE, (-8.0, 12.0)),
+        (GEN, 0.5, 0.0, 0.6, -0.3, ESCAPE, (-8.0, 12.0)),  # start at the turning point
+        (ONE, 0.8, -0.3, 1.0, 1.0, ONE_ROOT, (-6.0, 9.0)),  # one real root: escape
+        (ONE_C, 1.1, -0.4, 0.1, -0.4, ONE_ROOT, (-0.5, 0.5)),  # one real root: escape / collapse
+        (BOUND, 0.5, 0.3, 0.1, 0.1, BOUNDED, (-10.0, 10.0)),  # bounded oscillation between two roots
+        (BOUND, 0.9, 0.0, 0.1, 0.1, BOUNDED, (-30.0, 30.0)),  # ... from a turning point
+        (BOUND, 0.3, -0.5, 0.3, -0.2, BOUNDED, (-10.0, 10.0)),
+    ],
+)
+def test_exact_matches_numerical_in_each_regime(params, lam, p_lam, p_a, p_b, form, span) -> None:
+    fo, _ = forms_of(params, lam, p_lam, p_a, p_b)
+    assert fo.form[0] == form
+    t_lo, t_hi = fo.time_bounds()
+    t = np.linspace(max(span[0], 0.999 * t_lo[0]), min(span[1], 0.999 * t_hi[0]), 801)
+    assert compare(params, lam, p_lam, p_a, p_b, t) < TOL
+
+
+def test_collapse_time_is_exact_and_motion_matches_up_to_it() -> None:
+    fo, im = forms_of(COLLAPSE, 0.5, 0.3, 0.1, 0.1)
+    t_lo, t_hi = fo.time_bounds()
+    q_lo, q_hi = im.collapse_times()  # independent: quadrature of eq70 with the roots removed
+    assert t_hi[0] == pytest.approx(q_hi, rel=1e-12) and t_lo[0] == pytest.approx(q_lo, rel=1e-12)
+    t = np.linspace(t_lo[0] * 0.999, t_hi[0] * 0.999, 600)
+    assert compare(COLLAPSE, 0.5, 0.3, 0.1, 0.1, t) < TOL
+    # simulate reports the collapse at that time, with the samples before it
+    state = ph.State(u=1.0, v=0.0, alpha=0.0, p_u=0.1, p_v=0.2, p_alpha=0.1, beta=0.0, lam=0.5, p_beta=0.1, p_lam=0.3)
+    with pytest.raises(ph.SingularMotion) as exc:
+        ph.simulate(COLLAPSE, state, np.linspace(0.0, 2.0, 50))
+    assert exc.value.kind == "collapse" and exc.value.t == pytest.approx(q_hi, rel=1e-12)
+    assert np.all(exc.value.trajectory.t < q_hi)
+
+
+def test_turning_point_and_period_closed_forms() -> None:
+    """At the turning phase y equals the root exactly and p_lam = 0; the period of a bounded
+    motion equals 2 (I/2) int y dy / sqrt(P) between the roots (eq70, by quadrature)."""
+    fo, im = forms_of(BOUND, 0.5, 0.3, 0.1, 0.1)
+    assert fo.periodic[0]
+    roots = P_roots(im.P)
+    y_lo, y_hi = im.interval()
+    period = 2.0 * t_of_y(im.P, BOUND.I, y_lo, y_hi)
+    assert fo.period_t[0] == pytest.approx(period, rel=1e-11)
+    # z = -y = r1 + D sn^2: y is largest where sn = 0, i.e. at the phase 2K (mod 2K)
+    b = np.array([0])
+    u_top = np.array([2.0 * fo.K[0]])
+    y, dy, t_top = fo.state(b, u_top)
+    assert y[0] == pytest.approx(y_hi, rel=1e-13) and abs(dy[0]) < 1e-13
+    sol = ExactInternal.solve(fo, 0.1, 0.1, 0.0, float(t_top[0]) + 1.0)
+    lam, p_lam, _, _ = sol.evaluate(t_top)
+    assert lam[0, 0] == pytest.approx(0.5 * math.acosh(y_hi), abs=1e-12) and abs(p_lam[0, 0]) < 1e-10
+    assert np.min(np.abs(roots - y_hi)) <= 1e-12 * y_hi
+
+
+def test_quasi_periodic_continuation() -> None:
+    """Bounded motion: values repeat after a period and the angles gain a fixed increment."""
+    fo, _ = forms_of(BOUND, 0.5, 0.3, 0.1, 0.1)
+    T = float(fo.period_t[0])
+    sol = ExactInternal.solve(fo, 0.1, 0.1, 0.0, T)
+    t = np.array([0.3, 0.3 + T, 0.3 + 57 * T])
+    lam, p_lam, a, be = (x[0] for x in sol.evaluate(t))
+    assert np.ptp(lam) < 1e-13 and np.ptp(p_lam) < 1e-12
+    assert a[2] - a[0] == pytest.approx(57 * (a[1] - a[0]), rel=1e-12)
+    assert be[2] - be[0] == pytest.approx(57 * (be[1] - be[0]), rel=1e-12)
+
+
+def test_separatrix_creeps_to_the_unstable_equilibrium() -> None:
+    """Energy equal to the potential's local maximum (a double root of P, m = 1): lambda
+    approaches the maximum asymptotically and never passes it."""
+    top = minimize_scalar(lambda x: -V(WELL, x), bounds=(0.6, 2.0), method="bounded", options={"xatol": 1e-12})
+    lam_max = float(top.x)
+    lam0 = 0.6
+    p0 = math.sqrt(2.0 * WELL.I * math.cosh(2 * lam0) * (V(WELL, lam_max) - V(WELL, lam0)))
+    fo, _ = forms_of(WELL, lam0, p0, 0.0, 0.0)
+    assert fo.m[0] > 1.0 - 1e-6  # the two roots nearly coincide (to the accuracy of lam_max)
+    t = np.linspace(0.0, 8.0, 400)
+    assert compare(WELL, lam0, p0, 0.0, 0.0, t) < 1e-7  # both methods are ill-conditioned at a separatrix
+    lam = ExactInternal.solve(fo, 0.0, 0.0, 0.0, 40.0).evaluate(np.array([40.0]))[0][0, 0]
+    assert abs(lam - lam_max) < 1e-5 and lam < lam_max + 1e-9
+
+
+def test_rest_at_the_stable_equilibrium() -> None:
+    """p_lam = 0 at the potential's minimum: a double root, lambda stays put (exactly)."""
+    bottom = minimize_scalar(lambda x: V(WELL, x), bounds=(0.1, 0.6), method="bounded", options={"xatol": 1e-13})
+    lam0 = float(bottom.x)
+    fo, _ = forms_of(WELL, lam0, 0.0, 0.0, 0.0)
+    assert fo.form[0] in (REST, BOUNDED)
+    sol = ExactInternal.solve(fo, 0.0, 0.0, -5.0, 5.0)
+    lam = sol.evaluate(np.linspace(-5, 5, 50))[0]
+    assert np.max(np.abs(lam - lam0)) < 1e-6  # bounded by the accuracy of the minimum itself
+
+
+def test_exact_rest_form() -> None:
+    """A state exactly on a double root with p_lam = 0 is classified as rest."""
+    params = ph.Params(m=1.0, R=1.0, I=1.0, kappa=(0, 0, 0), sigma=(0.0, 0.0, 0.0))
+    # P = (y - y0)^2 (y - 1/2): a double root at y0 = 5/4 (coefficients of eq70 by hand)
+    y0 = 1.25
+    fo = JacobiForms.from_constants(1.0, 1.0, 2.0 * y0 + 0.5, -(y0 * y0 + y0), -0.5 * y0 * y0, y0, 0.0)
+    assert fo.form[0] == REST
+    sol = ExactInternal.solve(fo, 0.2, 0.1, -3.0, 3.0)
+    lam, p_lam, a, _ = sol.evaluate(np.array([-3.0, 1.0, 3.0]))
+    assert np.ptp(lam) < 1e-15 and np.all(np.abs(p_lam) < 1e-15)
+    rate = (y0 * 0.2 + 0.1) / (params.I * (y0 * y0 - 1.0))  # eq49 at constant y
+    assert a[0] == pytest.approx(rate * np.array([-3.0, 1.0, 3.0]), rel=1e-12)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    sigma=st.tuples(st.floats(-3, 3), st.floats(-0.5, 1), st.floats(-1, 2)),
+    lam=st.floats(0.1, 1.5),
+    p_lam=st.floats(-1.5, 1.5),
+    p_a=st.floats(-1, 1),
+    p_b=st.floats(-1, 1),
+)
+def test_exact_matches_numerical_random_constants(sigma, lam, p_lam, p_a, p_b) -> None:
+    params = ph.Params(m=1.0, R=1.0, I=0.9, kappa=(0, 0, 0), sigma=sigma)
+    fo, _ = forms_of(params, lam, p_lam, p_a, p_b)
+    assume(fo.form[0] != UNSUPPORTED)  # P of degree < 3 (zero internal energy): no Jacobi form
+    t_lo, t_hi = fo.time_bounds()
+    lo = max(-6.0, 0.99 * t_lo[0]) if math.isfinite(t_lo[0]) else -6.0
+    hi = min(6.0, 0.99 * t_hi[0]) if math.isfinite(t_hi[0]) else 6.0
+    t = np.linspace(lo, hi, 300)
+    assert compare(params, lam, p_lam, p_a, p_b, t) < TOL
+
+
+def test_simulate_reports_method_and_methods_agree() -> None:
+    state = ph.State(u=1.1, v=0.3, alpha=0.2, p_u=0.4, p_v=0.25, p_alpha=0.6, beta=0.1, lam=0.5, p_beta=-0.3, p_lam=0.2)
+    t = np.linspace(0.0, 20.0, 500)
+    ex = ph.simulate(GEN, state, t)
+    nu = ph.simulate(GEN, state, t, method="numerical", rtol=1e-13)
+    assert ex.method.startswith("exact") and nu.method.startswith("numerical")
+    for name in ("u", "v", "alpha", "beta", "lam", "p_lam", "p_u"):
+        assert np.max(np.abs(getattr(ex, name) - getattr(nu, name))) < TOL
+    with pytest.raises(ValueError, match="method must be one of"):
+        ph.simulate(GEN, state, t, method="rk4")
+
+
+def test_exact_refuses_a_cubic_without_jacobi_form() -> None:
+    """C5^2 = 0 (zero internal energy) leaves P quadratic: no Jacobi form, and the exact
+    solver says so instead of returning garbage."""
+    fo = JacobiForms.from_constants(1.0, 0.0, 0.4, 0.1, 0.2, 1.3, 0.1)
+    assert fo.form[0] == UNSUPPORTED
+    with pytest.raises(ValueError, match="no Jacobi form"):
+        ExactInternal.solve(fo, 0.1, 0.1, 0.0, 1.0)
+
+
+def test_cost_follows_samples_not_horizon() -> None:
+    """The number of Chebyshev pieces (the set-up cost) for a horizon 100 times longer grows
+    only by the pieces graded towards the pole of y (each spans a fixed ratio of times, so
+    at most a dozen per factor 10) for an escape, not at all for a bounded motion; and the
+    energy stays exact."""
+    for params, args in ((GEN, (0.5, 0.2, 0.6, -0.3)), (BOUND, (0.5, 0.3, 0.1, 0.1))):
+        fo, im = forms_of(params, *args)
+        short = ExactInternal.solve(fo, args[2], args[3], 0.0, 12.0)
+        long = ExactInternal.solve(fo, args[2], args[3], 0.0, 1200.0)
+        assert long.n_pieces <= short.n_pieces + 24
+        t = np.linspace(0.0, 1200.0, 2000)
+        lam, p_lam, _, _ = long.evaluate(t)
+        e = ph.internal_energy(params, lam[0], p_lam[0], args[2], args[3])
+        assert np.max(np.abs(e - im.C5sq / (2 * params.I))) < 1e-9 * max(1.0, abs(im.C5sq))
+
+
+def test_batch_equals_single_calls() -> None:
+    rng = np.random.default_rng(7)
+    base = ph.State(u=1.1, v=0.3, alpha=0.2, p_u=0.4, p_v=0.25, p_alpha=0.6, beta=0.1, lam=0.5, p_beta=-0.3, p_lam=0.2)
+    states = [
+        replace(base, u=base.u + 0.3 * rng.normal(), p_lam=base.p_lam + 0.4 * rng.normal(), lam=0.3 + rng.random())
+        for _ in range(40)
+    ]
+    states.append(replace(base, p_alpha=0.1, p_beta=0.1, lam=0.5, p_lam=0.3))
+    t = np.linspace(-2.0, 6.0, 60)
+    bt = ph.simulate_batch(GEN, states, t)
+    for i, s in enumerate(states):
+        tr = ph.simulate(GEN, s, t)
+        for name in ("u", "v", "alpha", "beta", "lam", "p_u", "p_lam"):
+            assert np.max(np.abs(getattr(tr, name) - getattr(bt, name)[i])) < 1e-12 * max(
+                1.0, np.max(np.abs(getattr(tr, name)))
+            ), name
+    assert bt.valid.all() and np.all(np.isinf(bt.singular_t))
+
+
+def test_batch_marks_samples_after_a_collapse() -> None:
+    state = ph.State(u=1.0, v=0.0, alpha=0.0, p_u=0.1, p_v=0.2, p_alpha=0.1, beta=0.0, lam=0.5, p_beta=0.1, p_lam=0.3)
+    fo, _ = forms_of(COLLAPSE, 0.5, 0.3, 0.1, 0.1)
+    t_c = float(fo.time_bounds()[1][0])
+    t = np.linspace(0.0, 2.0, 41)
+    bt = ph.simulate_batch(COLLAPSE, [state, replace(state, p_lam=-0.3)], t)
+    assert bt.singular_kind[0] == "collapse" and bt.singular_t[0] == pytest.approx(t_c, rel=1e-12)
+    assert np.array_equal(bt.valid[0], t < t_c)
+    assert np.all(np.isnan(bt.lam[0][~bt.valid[0]])) and np.all(np.isfinite(bt.lam[0][bt.valid[0]]))
