@@ -21,6 +21,7 @@ import numpy as np
 import viser
 import viser.uplot
 
+from .ensemble import BODIES_RANGE, SPREAD_RANGE, EnsembleData, EnsembleView, compute_ensemble
 from .export import trajectory_bytes
 from .geometry import disc_mesh, graticule, material_points_local, quat_from_matrix, sphere_mesh
 from .paper_panel import PaperPanel, compute_paper_content
@@ -63,7 +64,13 @@ PAPER_DELAY = 0.6
 #: background work shared by all sessions (the Paper tab's table and figures)
 _WORKERS = ThreadPoolExecutor(max_workers=2, thread_name_prefix="geodetics-paper")
 
-DISPLAY_RANGES = {"eps": BODY_SIZE_RANGE, "trail": (0.0, 50.0), "speed": (0.0, 5.0)}
+DISPLAY_RANGES = {
+    "eps": BODY_SIZE_RANGE,
+    "trail": (0.0, 50.0),
+    "speed": (0.0, 5.0),
+    "ens_n": BODIES_RANGE,
+    "ens_spread": SPREAD_RANGE,
+}
 
 
 @dataclass
@@ -114,6 +121,13 @@ class Session:
         self._trail = _Trail()
         self._ghost_trail = _Trail()
         self._new_motion_at: float | None = None
+        self.ens_on = False
+        self.ens_n = 300
+        self.ens_spread = 0.3
+        self.ens_data: EnsembleData | None = None
+        self._ens_job: tuple[int, Future[Any]] | None = None
+        self._ens_gen = 0
+        self.ens_view = EnsembleView(client.scene)
         self._build_gui()
         self._build_scene()
         self._on_new_motion()
@@ -240,6 +254,25 @@ class Session:
                     hint="the meridian the paper compares with (eq82b)",
                 )
                 self.gui_ref.on_update(self._recorder("reference"))
+            with gui.add_folder("Ensemble", expand_by_default=False):
+                self.gui_ens = gui.add_checkbox(
+                    "Ensemble mode", initial_value=False, hint="N bodies from a spread around this case"
+                )
+                self.gui_ens.on_update(self._recorder("ensemble"))
+                self.gui_ens_n = gui.add_slider("Bodies", *BODIES_RANGE, step=1, initial_value=self.ens_n)
+                self.gui_ens_n.on_update(self._recorder("ens_n"))
+                self.gui_ens_spread = gui.add_slider("Spread", *SPREAD_RANGE, step=0.01, initial_value=self.ens_spread)
+                self.gui_ens_spread.on_update(self._recorder("ens_spread"))
+                self.gui_ens_summary = gui.add_markdown("Off.")
+                self.gui_ens_plot = gui.add_uplot(
+                    data=(np.array([0.0, 1.0]), np.array([0.0, 0.0])),
+                    series=(
+                        viser.uplot.Series(label="t"),
+                        viser.uplot.Series(label="spread [deg]", stroke="#2a8", width=2),
+                    ),
+                    title="Spread of the positions (RMS angle from their mean)",
+                    aspect=2.0,
+                )
             with gui.add_folder("Readouts"):
                 self.gui_readout = gui.add_markdown("")
                 self.gui_orbit = gui.add_markdown("")
@@ -377,6 +410,7 @@ class Session:
         if changes:
             self._guarded("applying a change", self._apply, changes, since)
         self._guarded("the Paper tab", self._update_paper_tab)
+        self._guarded("the ensemble", self._poll_ensemble)
         if self.playing:
             self.t_play += dt * self.speed
             if self.t_play > self.motion.t1:
@@ -449,11 +483,63 @@ class Session:
                 self._export_csv()
             elif key == "export_preset":
                 self._export_preset()
+            elif key == "ensemble":
+                self.ens_on = bool(value)
+                if self.ens_on:
+                    self._submit_ensemble()
+                else:
+                    self.ens_view.hide()
+                    self.gui_ens_summary.content = "Off."
+            elif key == "ens_n":
+                n = self._checked_display("Bodies", value, DISPLAY_RANGES["ens_n"], self.ens_n)
+                if round(n) != self.ens_n:
+                    self.ens_n = round(n)
+                    self._submit_ensemble()
+            elif key == "ens_spread":
+                x = self._checked_display("Spread", value, DISPLAY_RANGES["ens_spread"], self.ens_spread)
+                if x != self.ens_spread:
+                    self.ens_spread = x
+                    self._submit_ensemble()
             elif key == "ghost":
                 self.show_ghost = bool(value)
             elif key == "reference":
                 self.show_reference = bool(value)
                 self.h_reference.visible = self.show_reference
+
+    # -- ensemble ------------------------------------------------------------------------
+    def _submit_ensemble(self) -> None:
+        """Compute the ensemble of the current motion in the background (if the mode is on)."""
+        if not self.ens_on:
+            return
+        self._ens_gen += 1
+        m = self.motion
+        self.gui_ens_summary.content = f"Computing {self.ens_n} bodies…"
+        fut = _WORKERS.submit(compute_ensemble, m.setup, m.t0, m.t1, self.ens_n, self.ens_spread)
+        self._ens_job = (self._ens_gen, fut)
+
+    def _poll_ensemble(self) -> None:
+        if self._ens_job is None or not self._ens_job[1].done():
+            return
+        gen, fut = self._ens_job
+        self._ens_job = None
+        if gen != self._ens_gen or not self.ens_on:
+            return
+        try:
+            data = fut.result()
+        except ValueError as err:
+            self.gui_ens_summary.content = f"**Problem:** {err}"
+            return
+        self.ens_data = data
+        lost = data.n - int(data.alive[-1])
+        k = max(1, data.t.size // 200)
+        self.gui_ens_plot.data = (data.t[::k], data.spread_deg[::k])
+        self.gui_ens_summary.content = (
+            f"{data.n} bodies, spread {self.ens_spread:g}: RMS angle from their mean "
+            f"{data.spread_deg[0]:.2f}° at t = {data.t[0]:.3g}, {data.spread_deg[-1]:.2f}° at "
+            f"t = {data.t[-1]:.3g} (max {data.spread_deg.max():.2f}°)"
+            + (f"; {lost} reached a singularity (collapse or pole) and are hidden" if lost else "")
+            + f"  \n<small>{data.method}</small>"
+        )
 
     def _checked_display(self, label: str, value: Any, rng: tuple[float, float], old: float) -> float:
         try:
@@ -557,6 +643,7 @@ class Session:
         # background, so that dragging a slider never waits for (or competes with) it
         self._paper_gen += 1
         self._paper_due = time.perf_counter() + PAPER_DELAY
+        self._submit_ensemble()
 
     def _set_status(self, text: str) -> None:
         self.status = text
@@ -609,6 +696,8 @@ class Session:
                     self._draw_trail(self._ghost_trail, m.ghost_segments, m.ghost_colors, pose.index, "/ghost_trail")
             elif self._ghost_trail.handles:
                 self._clear_trail(self._ghost_trail)
+            if self.ens_on and self.ens_data is not None:
+                self.ens_view.draw(self.ens_data, self.t_play, eps)
             if self.frames % 3 == 0:
                 self._put(self.gui_time, "time", round(self.t_play, 3))
                 self._draw_readouts(pose)

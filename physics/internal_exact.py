@@ -34,6 +34,10 @@ Array = NDArray[np.float64]
 DEGREE = 20
 #: a piece is halved until its last two coefficients are below TAIL times the series' size
 TAIL = 1e-14
+#: refinement stops with an error beyond this many pieces
+MAX_PIECES = 20000
+#: ... or below NOISE when halving stops helping (rounding noise of the node values)
+NOISE = 1e-10
 #: longest piece in the phase u (the sn, cn, dn poles lie >= pi/2 away from the real axis)
 MAX_PHASE_STEP = 0.6
 #: ratio of successive distances to a pole or collapse phase in the graded pieces
@@ -109,9 +113,10 @@ class ExactInternal:
             y_e, _, t_e = forms.state(np.concatenate([pb, pb]), np.concatenate([pua, pub]))
             t_pa, t_pb = t_e[: pb.size], t_e[pb.size :]
             coef, ratio = _pieces(forms, p_alpha, p_beta, pb, pua, pub, t_pa, t_pb, y_e[: pb.size], y_e[pb.size :])
-            # accept a piece that meets TAIL, or whose halving no longer helps (the tail is
-            # then the rounding noise of the node values, e.g. next to a collapse)
-            ok = (ratio <= TAIL) | (ratio >= 0.25 * parent)
+            # accept a piece that meets TAIL, or that is nearly resolved and whose halving no
+            # longer helps (the tail is then the rounding noise of the node values, e.g. next
+            # to a collapse where y - 1 loses digits)
+            ok = (ratio <= TAIL) | ((ratio <= NOISE) & (ratio >= 0.25 * parent))
             done_b.append(pb[ok])
             done_t.append(np.stack([t_pa[ok], t_pb[ok]], axis=1))
             done_c.append(coef[ok])
@@ -119,6 +124,8 @@ class ExactInternal:
             bad = ~ok
             if not bad.any():
                 break
+            if 2 * int(bad.sum()) > MAX_PIECES:
+                raise RuntimeError("the internal motion could not be tabulated to the tail tolerance")
             mid = 0.5 * (pua[bad] + pub[bad])
             parent = np.concatenate([ratio[bad], ratio[bad]])
             pb = np.concatenate([pb[bad], pb[bad]])
@@ -214,7 +221,9 @@ def _march(
     out_z: list[Array] = [np.empty(0)]
     start = forms.u0[bodies].copy()
     n_chunk = 48
-    while bodies.size:
+    for _ in range(400):
+        if not bodies.size:
+            break
         j = np.arange(1, n_chunk + 1)[None, :]
         s_b = sing[bodies][:, None]
         u_s = start[:, None]
@@ -235,8 +244,12 @@ def _march(
         out_b.append(bb[keep])
         out_a.append(prev[keep])
         out_z.append(cand[keep])
+        if not np.all(np.isfinite(t_c[~hit])):
+            raise ValueError("the internal motion's time t(u) is not finite inside the window")
         start = cand[np.arange(bodies.size), last][~hit]
         bodies = bodies[~hit]
+    else:
+        raise ValueError("the time window is too long for the internal motion's phase (over 19,000 pieces)")
     return np.concatenate(out_b), np.concatenate(out_a), np.concatenate(out_z)
 
 

@@ -166,7 +166,10 @@ def _evaluate(
         method = "exact: closed form (eq69-eq72, eq76)"
     elif exact is not None:
         if n:
-            sol = ExactInternal.solve(exact, state.p_alpha, state.p_beta, float(ts[0]), float(ts[-1]))
+            try:
+                sol = ExactInternal.solve(exact, state.p_alpha, state.p_beta, float(ts[0]), float(ts[-1]))
+            except RuntimeError:  # e.g. grazing lambda = 0, where y - 1 loses its digits
+                return _evaluate(params, state, ts, model, tm, im, None, rtol)
             lam, p_lam, alpha_int, beta_int = (x[0] for x in sol.evaluate(ts))
         else:
             lam = p_lam = alpha_int = beta_int = np.zeros(0)

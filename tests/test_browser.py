@@ -128,3 +128,27 @@ def test_infeasible_shows_message_and_server_keeps_serving(viewer: Viewer, brows
         assert _wait(lambda: session.frames > frames + 10)
     finally:
         page.close()
+
+
+def test_ensemble_renders(viewer: Viewer, browser) -> None:  # type: ignore[no-untyped-def]
+    """Ensemble mode on: the page shows the ensemble's discs (their green) and the summary."""
+    page, session = _session_for_new_page(viewer, browser)
+    try:
+        page.wait_for_timeout(2000)
+        dismiss_notifications(page)
+
+        def green(img: np.ndarray) -> int:  # the lit discs (70, 170, 120) are the only green-over-blue pixels
+            r, g, b = img[..., 0], img[..., 1], img[..., 2]
+            return int(np.sum((g - r > 45) & (g > b + 10)))
+
+        before = green(_img(canvas_png(page)))
+        session.set_control("ens_n", 500)
+        session.set_control("ens_spread", 0.6)
+        session.set_control("ensemble", True)
+        assert _wait(lambda: session.ens_data is not None and session.ens_view.n == 500, 60)
+        page.wait_for_timeout(2500)
+        after = green(_img(canvas_png(page)))
+        assert after > before + 500, (before, after)
+        assert page.locator("text=500 bodies").count() > 0
+    finally:
+        page.close()

@@ -175,6 +175,9 @@ def test_exact_matches_numerical_random_constants(sigma, lam, p_lam, p_a, p_b) -
     params = ph.Params(m=1.0, R=1.0, I=0.9, kappa=(0, 0, 0), sigma=sigma)
     fo, _ = forms_of(params, lam, p_lam, p_a, p_b)
     assume(fo.form[0] != UNSUPPORTED)  # P of degree < 3 (zero internal energy): no Jacobi form
+    # a barrier (p_a + p_b)^2 + sigma2 within 1e-6 of zero makes the body graze lambda = 0,
+    # where y - 1 has fewer correct digits than the 1e-9 asked for (simulate then falls back)
+    assume(abs((p_a + p_b) ** 2 + sigma[1]) > 1e-6)
     t_lo, t_hi = fo.time_bounds()
     lo = max(-6.0, 0.99 * t_lo[0]) if math.isfinite(t_lo[0]) else -6.0
     hi = min(6.0, 0.99 * t_hi[0]) if math.isfinite(t_hi[0]) else 6.0
