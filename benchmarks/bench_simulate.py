@@ -52,7 +52,7 @@ def main() -> None:
 
     print(f"case: generic incompressible, two periods (T = {2 * period:.4g}), {t.size} samples")
     print(f"{'method':<44}{'time [ms]':>12}{'max error':>14}")
-    print(f"{'physics.simulate (closed form + DOP853 1e-12)':<44}{1e3 * t_sim:>12.2f}{err_sim:>14.2e}")
+    print(f"{'physics.simulate (exact, default method)':<44}{1e3 * t_sim:>12.2f}{err_sim:>14.2e}")
     print(f"{'solve_ivp DOP853 rtol=atol=1e-10 on eq56':<44}{1e3 * t_base:>12.2f}{err_base:>14.2e}")
     print(f"speed-up: {t_base / t_sim:.2f}x")
 
