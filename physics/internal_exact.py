@@ -110,9 +110,11 @@ class ExactInternal:
         done_b, done_t, done_c, done_u = [], [], [], []
         parent = np.full(pb.size, np.inf)  # tail ratio of the piece each one was split from
         for _ in range(60):
-            y_e, _, t_e = forms.state(np.concatenate([pb, pb]), np.concatenate([pua, pub]))
-            t_pa, t_pb = t_e[: pb.size], t_e[pb.size :]
-            coef, ratio = _pieces(forms, p_alpha, p_beta, pb, pua, pub, t_pa, t_pb, y_e[: pb.size], y_e[pb.size :])
+            y_e, dy_e, t_e = forms.state(np.concatenate([pb, pb]), np.concatenate([pua, pub]))
+            k = pb.size
+            t_pa, t_pb = t_e[:k], t_e[k:]
+            ends = (y_e[:k], y_e[k:], dy_e[:k], dy_e[k:])
+            coef, ratio = _pieces(forms, p_alpha, p_beta, pb, pua, pub, t_pa, t_pb, *ends)
             # accept a piece that meets TAIL, or that is nearly resolved and whose halving no
             # longer helps (the tail is then the rounding noise of the node values, e.g. next
             # to a collapse where y - 1 loses digits)
@@ -261,7 +263,7 @@ def _newton_nodes(
     go to the safeguarded :meth:`JacobiForms.u_of_t`."""
     c = forms.I[b] * forms.sgn[b] / (2.0 * forms.omega[b])
     G0 = forms.G0[b]
-    tol = 1e-13 * np.maximum(1.0, np.abs(u))
+    tol = 1e-5 * np.maximum(1.0, np.abs(u))
     for _ in range(6):
         z, dz, G = forms.z(b, u)
         f = c * (G - G0) - t
@@ -269,9 +271,16 @@ def _newton_nodes(
         step = f / fp
         step = step / (1.0 - 0.5 * step * fpp / fp)
         if np.all(np.abs(step) <= tol):
-            # Halley converges cubically: after a step below 1e-13 the error is far below eps; the
-            # closed form at the new point is the one here moved by the step (Taylor)
-            return np.clip(u - step, lo, hi), z - step * dz, dz
+            # Halley converges cubically: after a step below 1e-5 the error is ~1e-15 or
+            # less; z and dz/du at the new point follow from here by Taylor's formula with
+            # the derivatives the equation of motion gives (errors ~step^4, step^3)
+            d = -step
+            z2, z3 = forms.curvature(b, z, dz)
+            return (
+                np.clip(u + d, lo, hi),
+                z + d * (dz + 0.5 * d * (z2 + d * z3 / 3.0)),
+                dz + d * (z2 + 0.5 * d * z3),
+            )
         u = np.clip(u - step, lo, hi)
     slow = ~(np.abs(step) <= tol)
     u[slow] = forms.u_of_t(b[slow], t[slow], lo[slow], hi[slow], u[slow])
@@ -290,6 +299,8 @@ def _pieces(
     t_b: Array,
     ya: Array,
     yb: Array,
+    dya: Array,
+    dyb: Array,
 ) -> tuple[Array, Array]:
     """Chebyshev coefficients (P, DEGREE + 2, 4) of the pieces and their tail ratios (the
     last two coefficients against the series' size; for the angles, against the angle)."""
@@ -317,9 +328,8 @@ def _pieces(
     dy_ds = np.empty((P, d + 1))
     y[inner] = sg * z_in.reshape(P, d - 1)
     dy_ds[inner] = sg * om * dz_in.reshape(P, d - 1)
-    ze, dze, _ = forms.z(np.concatenate([b, b]), np.concatenate([u_a, u_b]))
-    y[:, 0], y[:, -1] = sg[:, 0] * ze[:P], sg[:, 0] * ze[P:]
-    dy_ds[:, 0], dy_ds[:, -1] = (sg * om)[:, 0] * dze[:P], (sg * om)[:, 0] * dze[P:]
+    y[:, 0], y[:, -1] = ya, yb
+    dy_ds[:, 0], dy_ds[:, -1] = dya, dyb
     y = np.maximum(y, 1.0)
     ym1 = y - 1.0
     lam = 0.5 * np.log1p(ym1 + np.sqrt(ym1 * (y + 1.0)))

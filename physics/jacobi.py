@@ -70,6 +70,7 @@ class JacobiForms:
     collapse_lo: NDArray[np.bool_]
     collapse_hi: NDArray[np.bool_]
     periodic: NDArray[np.bool_]
+    cubic: Array  # (N, 3): a, b, c of (dz/ds)^2 = a z^3 + b z^2 + c z + d
 
     # -- construction -----------------------------------------------------------------
     @classmethod
@@ -132,6 +133,7 @@ class JacobiForms:
             I=I, sgn=sgn, form=form, r1=r1, D=D, Dt=Dt, m=m, K=K, omega=omega, u0=u0, G0=np.zeros(n),
             u_lo=np.full(n, -np.inf), u_hi=np.full(n, np.inf),
             collapse_lo=np.zeros(n, bool), collapse_hi=np.zeros(n, bool), periodic=np.zeros(n, bool),
+            cubic=np.stack([a, b, c], axis=1),
         )  # fmt: skip
         idx = np.arange(n)
         G0 = np.where(form == UNSUPPORTED, 0.0, fo._G(idx, u0))
@@ -139,7 +141,7 @@ class JacobiForms:
         periodic = (form == BOUNDED) & (m < 1.0) & ~c_lo & ~c_hi
         return cls(
             I=I, sgn=sgn, form=form, r1=r1, D=D, Dt=Dt, m=m, K=K, omega=omega, u0=u0, G0=G0,
-            u_lo=lo, u_hi=hi, collapse_lo=c_lo, collapse_hi=c_hi, periodic=periodic,
+            u_lo=lo, u_hi=hi, collapse_lo=c_lo, collapse_hi=c_hi, periodic=periodic, cubic=fo.cubic,
         )  # fmt: skip
 
     # -- the closed forms ---------------------------------------------------------------
@@ -157,6 +159,12 @@ class JacobiForms:
             bs = b[sel]
             z[sel], dz[sel], G[sel] = _form_values(int(f), self.r1[bs], self.D[bs], self.Dt[bs], self.m[bs], u[sel])
         return z, dz, G
+
+    def curvature(self, b: IntArray, z: Array, dz: Array) -> tuple[Array, Array]:
+        """(d^2 z/du^2, d^3 z/du^3) from the equation of motion: d^2 z/ds^2 = P'(z) / 2."""
+        a, bb, c = self.cubic[b, 0], self.cubic[b, 1], self.cubic[b, 2]
+        w2 = 2.0 * self.omega[b] ** 2
+        return ((3.0 * a * z + 2.0 * bb) * z + c) / w2, (6.0 * a * z + 2.0 * bb) * dz / w2
 
     def _G(self, b: IntArray, u: Array) -> Array:
         return self.z(b, u)[2]
@@ -189,21 +197,24 @@ class JacobiForms:
             # bounded: sn^2 u* = (sgn - r1) / D
             w = (sgn - r1) / D
             okb = (form == BOUNDED) & (w >= 0.0) & (w <= 1.0)
-            ub = ellipkinc(np.arcsin(np.sqrt(np.clip(w, 0.0, 1.0))), m)
-            for j, val in enumerate((ub, -ub, 2 * Kf - ub, 2 * Kf + ub, -2 * Kf + ub, 4 * Kf - ub)):
-                cands[:, j] = np.where(okb & (np.isfinite(K) | (j < 2)), val, cands[:, j])
+            if okb.any():
+                ub = ellipkinc(np.arcsin(np.sqrt(np.clip(w, 0.0, 1.0))), m)
+                for j, val in enumerate((ub, -ub, 2 * Kf - ub, 2 * Kf + ub, -2 * Kf + ub, 4 * Kf - ub)):
+                    cands[:, j] = np.where(okb & (np.isfinite(K) | (j < 2)), val, cands[:, j])
             # escape: sn^2 u* = D / (sgn - r1)
             w = D / (sgn - r1)
             oke = (form == ESCAPE) & (sgn - r1 > 0.0) & (w <= 1.0)
-            ue = ellipkinc(np.arcsin(np.sqrt(np.clip(w, 0.0, 1.0))), m)
-            cands[:, 0] = np.where(oke, ue, cands[:, 0])
-            cands[:, 1] = np.where(oke & np.isfinite(K), 2 * Kf - ue, cands[:, 1])
+            if oke.any():
+                ue = ellipkinc(np.arcsin(np.sqrt(np.clip(w, 0.0, 1.0))), m)
+                cands[:, 0] = np.where(oke, ue, cands[:, 0])
+                cands[:, 1] = np.where(oke & np.isfinite(K), 2 * Kf - ue, cands[:, 1])
             # one root: cn u* = (A - d) / (A + d), d = sgn - r1
             dd = sgn - r1
             oko = (form == ONE_ROOT) & (dd > 0.0)
-            uo = ellipkinc(np.arctan2(2.0 * np.sqrt(np.abs(D * dd)), D - dd), m)
-            cands[:, 0] = np.where(oko, uo, cands[:, 0])
-            cands[:, 1] = np.where(oko, -uo, cands[:, 1])
+            if oko.any():
+                uo = ellipkinc(np.arctan2(2.0 * np.sqrt(np.abs(D * dd)), D - dd), m)
+                cands[:, 0] = np.where(oko, uo, cands[:, 0])
+                cands[:, 1] = np.where(oko, -uo, cands[:, 1])
         dom_lo = np.select([form == ESCAPE, form == ONE_ROOT], [np.zeros(n), -2.0 * K], -np.inf)
         dom_hi = np.select([form == ESCAPE, form == ONE_ROOT], [2.0 * K, 2.0 * K], np.inf)
         below = np.where(cands < u0[:, None], cands, -np.inf).max(axis=1, initial=-np.inf)

@@ -155,9 +155,7 @@ def _evaluate(
     rtol: float,
 ) -> Trajectory:
     n = ts.size
-    u = tm.u(ts)
-    v, alpha_tr = tm.angles(ts)
-    p_u = tm.p_u(ts)
+    u, v, alpha_tr, p_u = tm.evaluate(ts)
     const = np.ones(n)
     if im is None:
         lam = beta = p_lam = np.zeros(n)

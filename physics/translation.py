@@ -240,6 +240,30 @@ class TranslationalMotion:
             direct = self.params.mR2 * xd / sin_u
         return np.where(sin_u > 1e-7, direct, limit)
 
+    def evaluate(self, t: ArrayLike) -> tuple[Array, Array, Array, Array]:
+        """(u, v, alpha_tr, p_u) at t: :meth:`u`, :meth:`angles` and :meth:`p_u` in one pass
+        (the phase and 1 +/- x are computed once)."""
+        t = np.asarray(t, dtype=float)
+        th = self.theta(t)
+        half = 0.5 * th
+        omx = self.south.nearest + 2.0 * self.A * np.sin(0.25 * np.pi - half) ** 2
+        opx = self.north.nearest + 2.0 * self.A * np.sin(0.25 * np.pi + half) ** 2
+        u = 2.0 * np.arctan2(np.sqrt(opx), np.sqrt(omx))
+        th0 = np.asarray(self.theta0)
+        fs = self.south.F(th) - self.south.F(th0)
+        fn = self.north.F(th) - self.north.F(th0)
+        scale = 1.0 / (2.0 * self.params.mR2 * self.omega)
+        v = self.v0 + scale * (fs + fn)
+        alpha_tr = -self.p_alpha * t / self.params.mR2 + scale * (fn - fs)
+        sin_u = np.sqrt(opx * omx)
+        xd = self.A * self.omega * np.cos(th)
+        w = barrier_W(self.params, opx, omx, self.p_v, self.p_alpha)
+        C1sq = self.A3 - self.p_alpha**2 - self.params.kappa[2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            direct = self.params.mR2 * xd / sin_u
+        p_u = np.where(sin_u > 1e-7, direct, np.sign(xd) * np.sqrt(np.maximum(C1sq - np.asarray(w), 0.0)))
+        return u, v, alpha_tr, p_u
+
     # -- parametric forms (eq69 / eq79, eq71 / eq80, eq72 / eq81) --------------------------
     def theta_of_x(self, x: ArrayLike, branch: int = 1) -> Array:
         """Phase theta of x on a branch: +1 ascending (theta in [-pi/2, pi/2]), -1
