@@ -485,6 +485,7 @@ class Session:
                 self._export_preset()
             elif key == "ensemble":
                 self.ens_on = bool(value)
+                self._put(self.gui_ens, "ensemble", self.ens_on)
                 if self.ens_on:
                     self._submit_ensemble()
                 else:
@@ -495,11 +496,13 @@ class Session:
                 if round(n) != self.ens_n:
                     self.ens_n = round(n)
                     self._submit_ensemble()
+                self._put(self.gui_ens_n, "ens_n", self.ens_n)
             elif key == "ens_spread":
                 x = self._checked_display("Spread", value, DISPLAY_RANGES["ens_spread"], self.ens_spread)
                 if x != self.ens_spread:
                     self.ens_spread = x
                     self._submit_ensemble()
+                self._put(self.gui_ens_spread, "ens_spread", self.ens_spread)
             elif key == "ghost":
                 self.show_ghost = bool(value)
             elif key == "reference":

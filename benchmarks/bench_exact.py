@@ -49,6 +49,7 @@ def main() -> None:
     for label, kw in (
         ("rtol=atol=1e-10", dict(rtol=1e-10, atol=1e-10)),
         ("rtol=1e-10 (default atol)", dict(rtol=1e-10)),
+        ("rtol=atol=1e-12", dict(rtol=1e-12, atol=1e-12)),
     ):
         tb, sol = timed(lambda kw=kw: solve_ivp(rhs, (0.0, t[-1]), y0, method="DOP853", t_eval=t, **kw), repeat=5)
         rows.append((f"solve_ivp DOP853 {label} on eq56", tb, float(np.max(np.abs(sol.y.T - ref)))))
@@ -58,8 +59,8 @@ def main() -> None:
     print(f"{'simulate, numerical (DOP853 internal, rtol 1e-12)':<52}{1e3 * t_nu:>11.2f}{err(tr_nu):>12.2e}")
     for label, tb, eb in rows:
         print(f"{label:<52}{1e3 * tb:>11.2f}{eb:>12.2e}")
-    print(f"speed-up of exact over DOP853 rtol=atol=1e-10: {rows[0][1] / t_ex:.1f}x", end="")
-    print(f"; over default atol: {rows[1][1] / t_ex:.1f}x")
+    ratios = ", ".join(f"{label} {tb / t_ex:.1f}x" for label, tb, _ in rows)
+    print(f"speed-up of exact over DOP853: {ratios}")
 
     t_long = np.linspace(0.0, 200 * period, 2000)
     tl, tr_long = timed(lambda: ph.simulate(PARAMS, STATE, t_long, method="exact"))

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.special import ellipj, ellipk, elliprd, elliprf
+from scipy.special import ellipe, ellipj, ellipk, elliprd, elliprf
 
 from .cubic import cubic_roots
 
@@ -71,6 +71,7 @@ class JacobiForms:
     collapse_hi: NDArray[np.bool_]
     periodic: NDArray[np.bool_]
     cubic: Array  # (N, 3): a, b, c of (dz/ds)^2 = a z^3 + b z^2 + c z + d
+    Ec: Array  # complete E(m)
 
     # -- construction -----------------------------------------------------------------
     @classmethod
@@ -127,13 +128,14 @@ class JacobiForms:
         Dt = np.where(rest | ~np.isfinite(Dt), 0.0, Dt)
         with np.errstate(divide="ignore"):
             K = np.where(m < 1.0, ellipk(m), np.inf)
+        Ec = ellipe(m)
 
         u0 = _initial_phase(form, r1, D, m, z0, dz0 / omega)
         fo = cls(
             I=I, sgn=sgn, form=form, r1=r1, D=D, Dt=Dt, m=m, K=K, omega=omega, u0=u0, G0=np.zeros(n),
             u_lo=np.full(n, -np.inf), u_hi=np.full(n, np.inf),
             collapse_lo=np.zeros(n, bool), collapse_hi=np.zeros(n, bool), periodic=np.zeros(n, bool),
-            cubic=np.stack([a, b, c], axis=1),
+            cubic=np.stack([a, b, c], axis=1), Ec=Ec,
         )  # fmt: skip
         idx = np.arange(n)
         G0 = np.where(form == UNSUPPORTED, 0.0, fo._G(idx, u0))
@@ -141,7 +143,7 @@ class JacobiForms:
         periodic = (form == BOUNDED) & (m < 1.0) & ~c_lo & ~c_hi
         return cls(
             I=I, sgn=sgn, form=form, r1=r1, D=D, Dt=Dt, m=m, K=K, omega=omega, u0=u0, G0=G0,
-            u_lo=lo, u_hi=hi, collapse_lo=c_lo, collapse_hi=c_hi, periodic=periodic, cubic=fo.cubic,
+            u_lo=lo, u_hi=hi, collapse_lo=c_lo, collapse_hi=c_hi, periodic=periodic, cubic=fo.cubic, Ec=Ec,
         )  # fmt: skip
 
     # -- the closed forms ---------------------------------------------------------------
@@ -152,12 +154,14 @@ class JacobiForms:
         form = self.form[b]
         present = np.unique(form)
         if present.size == 1:
-            return _form_values(int(present[0]), self.r1[b], self.D[b], self.Dt[b], self.m[b], u)
+            return _form_values(int(present[0]), self.r1[b], self.D[b], self.Dt[b], self.m[b], self.K[b], self.Ec[b], u)
         z, dz, G = np.empty(u.shape), np.empty(u.shape), np.empty(u.shape)
         for f in present:
             sel = form == f
             bs = b[sel]
-            z[sel], dz[sel], G[sel] = _form_values(int(f), self.r1[bs], self.D[bs], self.Dt[bs], self.m[bs], u[sel])
+            z[sel], dz[sel], G[sel] = _form_values(
+                int(f), self.r1[bs], self.D[bs], self.Dt[bs], self.m[bs], self.K[bs], self.Ec[bs], u[sel]
+            )
         return z, dz, G
 
     def curvature(self, b: IntArray, z: Array, dz: Array) -> tuple[Array, Array]:
@@ -275,7 +279,7 @@ def ellipkinc(phi: Array, m: Array) -> Array:
 
     scipy.special.ellipkinc / ellipeinc return wrong values at isolated points (e.g.
     phi = 0.6298331994776907, m = 0.29576192280816754 gives 0.8557 instead of 0.6418);
-    the symmetric integrals do not."""
+    the symmetric integrals do not. (E(am u) is formed in _form_values from sn, cn, dn.)"""
     phi, m = np.broadcast_arrays(np.asarray(phi, dtype=float), np.asarray(m, dtype=float))
     k = np.where(m < 1.0, np.round(phi / np.pi), 0.0)
     r = phi - k * np.pi
@@ -286,32 +290,27 @@ def ellipkinc(phi: Array, m: Array) -> Array:
     return inc + full
 
 
-def ellipeinc(phi: Array, m: Array) -> Array:
-    """E(phi | m) through Carlson's R_F and R_D, for any real phi (E(phi + k pi) = E(phi) + 2 k E)."""
-    phi, m = np.broadcast_arrays(np.asarray(phi, dtype=float), np.asarray(m, dtype=float))
-    k = np.where(m < 1.0, np.round(phi / np.pi), 0.0)
-    r = phi - k * np.pi
-    s, c = np.sin(r), np.cos(r)
-    d = 1.0 - m * s * s
-    inc = s * elliprf(c * c, d, 1.0) - (m / 3.0) * s**3 * elliprd(c * c, d, 1.0)
-    with np.errstate(invalid="ignore"):
-        full = np.where(k != 0.0, 2.0 * k * (elliprf(0.0, 1.0 - m, 1.0) - (m / 3.0) * elliprd(0.0, 1.0 - m, 1.0)), 0.0)
-    return inc + full
+def _form_values(
+    form: int, r1: Array, D: Array, Dt: Array, m: Array, K: Array, Ec: Array, u: Array
+) -> tuple[Array, Array, Array]:
+    """(z, dz/du, int z du) of one Jacobi form (see the module docstring).
 
-
-def _form_values(form: int, r1: Array, D: Array, Dt: Array, m: Array, u: Array) -> tuple[Array, Array, Array]:
-    """(z, dz/du, int z du) of one Jacobi form (see the module docstring)."""
+    u - E(am u) is taken as 2 k (K - E) + (-1)^k (m/3) sn^3 R_D(cn^2, dn^2, 1) with
+    u = 2 k K + r, |r| <= K (E(am r) = r - (m/3) sn^3 R_D for |r| <= K, Carlson): the
+    Jacobi functions already at hand give it with one symmetric integral."""
     if form == REST or form == UNSUPPORTED:
         return r1 + 0.0 * u, 0.0 * u, r1 * u
-    sn, cn, dn, ph = ellipj(u, m)
-    E = ellipeinc(ph, m)
+    sn, cn, dn, _ = ellipj(u, m)
     with np.errstate(divide="ignore", invalid="ignore"):
+        k = np.where(np.isfinite(K), np.round(u / (2.0 * K)), 0.0)
+        sgn_k = 1.0 - 2.0 * (np.abs(k) % 2.0)
+        umE = np.where(k != 0.0, 2.0 * k * (K - Ec), 0.0) + sgn_k * (m / 3.0) * sn**3 * elliprd(cn * cn, dn * dn, 1.0)
         if form == BOUNDED:
-            return r1 + D * sn * sn, 2.0 * D * sn * cn * dn, r1 * u + Dt * (u - E)
+            return r1 + D * sn * sn, 2.0 * D * sn * cn * dn, r1 * u + Dt * umE
         if form == ESCAPE:
-            return r1 + D / (sn * sn), -2.0 * D * cn * dn / sn**3, r1 * u + D * (u - E - cn * dn / sn)
+            return r1 + D / (sn * sn), -2.0 * D * cn * dn / sn**3, r1 * u + D * (umE - cn * dn / sn)
         opc = 1.0 + cn
-        return r1 + D * (1.0 - cn) / opc, 2.0 * D * sn * dn / opc**2, r1 * u + D * (u - 2.0 * E + 2.0 * sn * dn / opc)
+        return r1 + D * (1.0 - cn) / opc, 2.0 * D * sn * dn / opc**2, r1 * u + D * (2.0 * umE - u + 2.0 * sn * dn / opc)
 
 
 def _snap_turning_root(
