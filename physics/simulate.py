@@ -7,7 +7,9 @@ of the incompressible body (lam, p_lam, beta and the internal part of alpha) is,
 default, the exact solution in Jacobi elliptic functions (:mod:`physics.jacobi`,
 :mod:`physics.internal_exact`), with the exact collapse time; ``method="numerical"``
 integrates it by DOP853 instead (:mod:`physics.internal`), which is also the fallback where
-the cubic P of eq70 has no Jacobi form (C5^2 = 0 exactly, or a triple root). The
+the cubic P of eq70 has no Jacobi form (C5^2 = 0 exactly, or a triple root) or where its
+tabulation cannot reach its tolerance (a body grazing lambda = 0, where y - 1 loses its
+digits); trajectory.method always says which was used. The
 gyroscope's internal part is alpha_int = p_alpha t / I (eq76), exact.
 """
 
