@@ -250,3 +250,24 @@ def test_batch_marks_samples_after_a_collapse() -> None:
     assert bt.singular_kind[0] == "collapse" and bt.singular_t[0] == pytest.approx(t_c, rel=1e-12)
     assert np.array_equal(bt.valid[0], t < t_c)
     assert np.all(np.isnan(bt.lam[0][~bt.valid[0]])) and np.all(np.isfinite(bt.lam[0][bt.valid[0]]))
+
+
+def test_half_periods_of_the_translation() -> None:
+    """At the turning points of x (half-periods, where p_u changes sign) the closed form gives
+    p_u = 0 and x = x_c +/- A exactly, and v and alpha pass them smoothly: the one-sided
+    slopes agree to the rounding of their finite differences."""
+    from physics.translation import TranslationalMotion
+
+    state = ph.State(u=1.1, v=0.3, alpha=0.2, p_u=0.4, p_v=0.25, p_alpha=0.6, beta=0.1, lam=0.5, p_beta=-0.3, p_lam=0.2)
+    tm = TranslationalMotion.from_state(GEN, state.u, state.v, state.p_u, state.p_v, state.p_alpha)
+    t_top = (0.5 * np.pi - tm.theta0) / tm.omega  # theta = pi/2: x = x_c + A
+    t_bot = t_top + 0.5 * tm.period  # theta = 3 pi/2: x = x_c - A
+    h = 1e-5
+    tr = ph.simulate(GEN, state, np.array([t_top - h, t_top, t_top + h, t_bot - h, t_bot, t_bot + h]))
+    assert abs(tr.p_u[1]) < 1e-13 and abs(tr.p_u[4]) < 1e-13
+    assert np.sign(tr.p_u[0]) == -np.sign(tr.p_u[2]) and np.sign(tr.p_u[3]) == -np.sign(tr.p_u[5])
+    assert tr.x[1] == pytest.approx(tm.x_c + tm.A, abs=1e-14) and tr.x[4] == pytest.approx(tm.x_c - tm.A, abs=1e-14)
+    for col in (tr.v, tr.alpha, tr.beta, tr.lam):
+        for i in (1, 4):
+            left, right = (col[i] - col[i - 1]) / h, (col[i + 1] - col[i]) / h
+            assert abs(left - right) < 1e-4 * max(1.0, abs(left))  # O(h) curvature term, no kink
