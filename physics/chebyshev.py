@@ -56,13 +56,14 @@ def antiderivative_matrix(degree: int) -> Array:
 
 
 def basis(x: Array, n: int) -> Array:
-    """T_0(x) .. T_{n-1}(x), shape x.shape + (n,), by the three-term recurrence."""
-    out = np.empty((*x.shape, n))
-    out[..., 0] = 1.0
+    """T_0(x) .. T_{n-1}(x), shape (n,) + x.shape (k first, so that each step of the
+    three-term recurrence writes one contiguous row)."""
+    out = np.empty((n, *x.shape))
+    out[0] = 1.0
     if n > 1:
-        out[..., 1] = x
+        out[1] = x
     x2 = 2.0 * x
     for k in range(2, n):
-        np.multiply(x2, out[..., k - 1], out=out[..., k])
-        out[..., k] -= out[..., k - 2]
+        np.multiply(x2, out[k - 1], out=out[k])
+        out[k] -= out[k - 2]
     return out

@@ -203,9 +203,9 @@ class ExactInternal:
         if runs.size < 64:  # few runs of equal pieces (one body, sorted times): small matmuls
             vals = np.empty((p.size, 4))
             for lo, hi in zip(np.r_[0, runs], np.r_[runs, p.size], strict=False):
-                vals[lo:hi] = B[lo:hi] @ self.coef[p[lo]]
+                vals[lo:hi] = B[:, lo:hi].T @ self.coef[p[lo]]
         else:
-            vals = np.einsum("sk,skf->sf", B, self.coef[p])
+            vals = np.einsum("ks,skf->sf", B, self.coef[p])
         if wraps is not None:
             vals[:, 2:] += wraps[:, None] * self.increment[b]
         return tuple(vals[:, i].reshape(shape) for i in range(4))  # type: ignore[return-value]
