@@ -138,8 +138,18 @@ def simulate_batch(
         ok = (t[None, :] > t_lo[:, None]) & (t[None, :] < t_hi[:, None])
         win_lo = np.where(ok.any(axis=1), np.where(ok, t[None, :], np.inf).min(axis=1), 0.0)
         win_hi = np.where(ok.any(axis=1), np.where(ok, t[None, :], -np.inf).max(axis=1), 0.0)
+        sol = None
         if model == "incompressible":
-            sol = ExactInternal.solve(sub, p_a, p_b, win_lo, win_hi)
+            try:
+                sol = ExactInternal.solve(sub, p_a, p_b, win_lo, win_hi)
+            except RuntimeError:  # a body grazing lambda = 0: take all of them one by one
+                for name in col:
+                    col[name][ii] = np.nan
+                fast[ii] = False
+                ii = np.empty(0, np.intp)
+    if ii.size:
+        if model == "incompressible":
+            assert sol is not None
             tt = np.where(ok, t[None, :], 0.0)
             bb = np.repeat(np.arange(ii.size), T).reshape(ii.size, T)
             lam, p_lam, a_int, b_int = sol.evaluate(tt, bb)
@@ -164,16 +174,13 @@ def simulate_batch(
     for i in np.flatnonzero(~fast):
         try:
             tr = simulate(params, states[i], t, model)
-            k = T
         except SingularMotion as exc:
             tr = exc.trajectory
             sing_t[i], sing_kind[i] = exc.t, exc.kind
-            k = len(tr)
         pos = np.searchsorted(t, tr.t)
         for name in COLUMNS[1:]:
             col[name][i, pos] = getattr(tr, name)
         valid[i, pos] = True
-        del k
     method = "exact: closed form translation + Jacobi elliptic internal motion, vectorised over bodies"
     return BatchTrajectory(
         t=t, valid=valid, singular_t=sing_t, singular_kind=tuple(sing_kind), params=params, model=model,

@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .errors import SingularMotion
 from .hamiltonian import translational_energy
-from .internal import InternalMotion
+from .internal import LAMBDA_STOP, InternalMotion
 from .internal_exact import ExactInternal
 from .jacobi import UNSUPPORTED, JacobiForms
 from .params import Params, State, check_model
@@ -133,6 +133,19 @@ def simulate(
     inside = (t > t_lo) & (t < t_hi)
     ts = t[inside]
     traj = _evaluate(params, state, ts, model, tm, im, exact, rtol)
+    if len(traj) < ts.size:  # the integration stopped short: lambda came within LAMBDA_STOP of 0
+        dropped = ts[~np.isin(ts, traj.t)]
+        before = dropped[dropped < 0.0]
+        after = dropped[dropped >= 0.0]
+        t_cut = float(after.min()) if after.size else float(before.max())  # the first sample lost
+        raise SingularMotion(
+            f"the body comes within {LAMBDA_STOP:g} of lambda = 0 at about t = {t_cut:.6g}, where the "
+            "coordinates alpha, beta of eq24 are singular (a near-collapse the integrator cannot pass); "
+            f"{len(traj)} of {t.size} samples lie before it",
+            t=t_cut,
+            kind="collapse",
+            trajectory=traj,
+        )
     if len(traj) < t.size:
         late = t.max() >= t_hi
         t_sing, kind, reason = (t_hi, kind_hi, reason_hi) if late else (t_lo, kind_lo, reason_lo)

@@ -271,3 +271,21 @@ def test_half_periods_of_the_translation() -> None:
         for i in (1, 4):
             left, right = (col[i] - col[i - 1]) / h, (col[i + 1] - col[i]) / h
             assert abs(left - right) < 1e-4 * max(1.0, abs(left))  # O(h) curvature term, no kink
+
+
+def test_batch_with_a_grazing_body_falls_back_and_stays_correct() -> None:
+    """A body that grazes lambda = 0 (barrier 1e-10) cannot be tabulated to 1e-14; the batch
+    then takes its bodies one by one: the regular one equals its single call, the grazing one
+    is flagged as a (near-)collapse with the samples before it, as simulate reports it."""
+    params = ph.Params(m=1.0, R=1.0, I=0.9, kappa=(0, 0, 0), sigma=(0.0, 0.0, 0.0))
+    base = ph.State(u=1.0, v=0.0, alpha=0.0, p_u=0.2, p_v=0.1, p_alpha=0.0, beta=0.0, lam=1.0, p_beta=0.3, p_lam=-1.0)
+    graze = replace(base, p_beta=1e-5)
+    t = np.linspace(0.0, 3.0, 31)
+    bt = ph.simulate_batch(params, [base, graze], t)
+    tr = ph.simulate(params, base, t)
+    assert bt.valid[0].all() and np.allclose(bt.lam[0], tr.lam, atol=1e-12)
+    with pytest.raises(ph.SingularMotion, match="lambda = 0") as exc:
+        ph.simulate(params, graze, t)
+    assert bt.singular_kind[1] == "collapse" and bt.singular_t[1] == exc.value.t
+    n = len(exc.value.trajectory)
+    assert bt.valid[1].sum() == n and np.allclose(bt.lam[1][:n], exc.value.trajectory.lam, atol=1e-12)
