@@ -57,6 +57,12 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--t-end", type=float, help="last time (default: one translational period later)")
     sim.add_argument("--samples", type=int, default=500, help="number of samples (default 500)")
     sim.add_argument("--model", choices=("gyroscope", "incompressible"), help="override the preset's model")
+    sim.add_argument(
+        "--method",
+        choices=("auto", "exact", "numerical"),
+        default="auto",
+        help="internal motion: exact (elliptic functions), numerical (DOP853) or auto (exact where it applies)",
+    )
     for name in CONSTANT_OPTIONS:
         sim.add_argument(f"--{name}", type=float, metavar="X", help=f"override the constant {name}")
     sim.add_argument("--out", required=True, help="output file (.csv, .json or .npz)")
@@ -129,27 +135,27 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         raise CliError(f"--out must end in one of {', '.join(FORMATS)}, got {args.out!r}")
     params, state = setup.build()
     times = np.linspace(t0, t1, args.samples)
-    traj = _simulate_with_progress(params, state, times, setup.model)
+    traj = _simulate_with_progress(params, state, times, setup.model, args.method)
     meta = {"preset": preset.name, "model": setup.model, "setup": dict(vars(setup)), "method": traj.method}
     path = write_trajectory(traj, args.out, meta)
     print(f"wrote {len(traj)} samples ({traj.method}) to {path}", file=sys.stderr)
     return 0
 
 
-def _simulate_with_progress(params, state, times: np.ndarray, model: str):  # type: ignore[no-untyped-def]
+def _simulate_with_progress(params, state, times: np.ndarray, model: str, method: str = "auto"):  # type: ignore[no-untyped-def]
     """simulate(); a long forward run is done in pieces, each started from the last state
     of the one before, with a progress bar when stderr is a terminal."""
     import physics as ph
 
     n_pieces = times.size // 20_000
     if n_pieces < 2 or not sys.stderr.isatty() or times[0] < 0.0:
-        return ph.simulate(params, state, times, model)
+        return ph.simulate(params, state, times, model, method=method)
     from tqdm import tqdm
 
     parts, t_anchor = [], 0.0
     for piece in tqdm(np.array_split(times, n_pieces), desc="simulate", unit="piece", file=sys.stderr):
         rel = np.concatenate([[0.0], piece - t_anchor]) if piece[0] - t_anchor > 0.0 else piece - t_anchor
-        traj = ph.simulate(params, state, rel, model)
+        traj = ph.simulate(params, state, rel, model, method=method)
         keep = slice(1, None) if rel.size > piece.size else slice(None)
         parts.append((piece, traj, keep))
         j = -1

@@ -219,8 +219,8 @@ class JacobiForms:
                 uo = ellipkinc(np.arctan2(2.0 * np.sqrt(np.abs(D * dd)), D - dd), m)
                 cands[:, 0] = np.where(oko, uo, cands[:, 0])
                 cands[:, 1] = np.where(oko, -uo, cands[:, 1])
-        dom_lo = np.select([form == ESCAPE, form == ONE_ROOT], [np.zeros(n), -2.0 * K], -np.inf)
-        dom_hi = np.select([form == ESCAPE, form == ONE_ROOT], [2.0 * K, 2.0 * K], np.inf)
+        dom_lo = np.where(form == ESCAPE, 0.0, np.where(form == ONE_ROOT, -2.0 * K, -np.inf))
+        dom_hi = np.where((form == ESCAPE) | (form == ONE_ROOT), 2.0 * K, np.inf)
         below = np.where(cands < u0[:, None], cands, -np.inf).max(axis=1, initial=-np.inf)
         above = np.where(cands > u0[:, None], cands, np.inf).min(axis=1, initial=np.inf)
         c_lo, c_hi = below > dom_lo, above < dom_hi

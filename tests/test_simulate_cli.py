@@ -111,3 +111,19 @@ def test_bad_options_one_line_nonzero(tmp_path: Path, args: list[str], message: 
 def test_bad_extension(tmp_path: Path) -> None:
     res = _run("--out", str(tmp_path / "x.txt"))
     assert res.returncode == 2 and "--out must end in one of .csv, .json, .npz" in res.stderr
+
+
+def test_method_option_exact_and_numerical_agree(tmp_path: Path) -> None:
+    """--method picks the internal solver; the file's meta says which ran, and the two agree
+    to the integrator's accuracy (rtol 1e-12 over one period: ~1e-11, bar 1e-9)."""
+    out = {}
+    for method in ("exact", "numerical"):
+        f = tmp_path / f"{method}.json"
+        res = _run("--preset", "deforming", "--samples", "80", "--method", method, "--out", str(f))
+        assert res.returncode == 0, res.stderr
+        assert json.loads(f.read_text())["meta"]["method"].startswith(method)
+        out[method] = read_trajectory(f)
+    for k in ("u", "v", "alpha", "beta", "lam", "p_lam"):
+        assert np.max(np.abs(out["exact"][k] - out["numerical"][k])) < 1e-9, k
+    res = _run("--preset", "deforming", "--method", "rk4", "--out", str(tmp_path / "x.csv"))
+    assert res.returncode == 2 and "--method" in res.stderr
