@@ -1,7 +1,8 @@
 """The exact internal motion of N bodies at once: lambda, p_lambda, alpha_int, beta.
 
 lambda(t) comes from the Jacobi forms of :mod:`physics.jacobi` (y = cosh 2 lambda in sn, cn,
-dn of the phase u, t(u) through E(am u)), inverted for t by Newton's method. beta and the
+dn of the phase u, t(u) through E(am u)), inverted for t by Halley steps (t' = I y / 2 omega,
+t'' from dy/du). beta and the
 internal part of alpha are the integrals of eq72 / eq73 along it,
 
     d alpha_int / dt = (y p_alpha + p_beta) / (I (y^2 - 1)),
@@ -9,9 +10,10 @@ internal part of alpha are the integrals of eq72 / eq73 along it,
 
 taken as the exact antiderivatives of their Chebyshev interpolants on short pieces.
 
-Evaluation: the time span is cut into pieces (equal steps of the phase u, halved where a
-piece's Chebyshev tail exceeds ``TAIL``); on each piece the exact values at Lobatto nodes
-in t give Chebyshev series, so a sample costs one series evaluation, whatever the horizon.
+Evaluation: the time span is cut into pieces (equal steps of the phase u, graded towards a
+pole of y or a collapse, halved where a piece's Chebyshev tail exceeds ``TAIL``); on each
+piece the exact values at Lobatto nodes in t give Chebyshev series, so a sample costs one
+series evaluation, and the number of pieces grows only logarithmically with the horizon.
 A periodic (bounded) motion is tabulated over one period and continued with its
 quasi-periodicity (the angles gain a fixed increment per period).
 """
