@@ -86,14 +86,14 @@ def simulate_batch(
 
     # -- translational part: closed form, stacked over the regular bodies -----------------
     tms: list[TranslationalMotion | None] = []
-    for s in states:
-        if model == "incompressible" and not s.lam > 0.0:
-            raise ValueError(f"lam must be > 0 for the incompressible model, got {s.lam!r}")
-        A3 = (
-            2.0 * mR2 * float(translational_energy(params, s.u, s.p_u, s.p_v, s.p_alpha))
-            + s.p_alpha**2
-            + params.kappa[2]
-        )
+    arr = {k: np.array([getattr(s, k) for s in states]) for k in ("u", "p_u", "p_v", "p_alpha", "lam")}
+    if model == "incompressible" and not np.all(arr["lam"] > 0.0):
+        bad = arr["lam"][~(arr["lam"] > 0.0)][0]
+        raise ValueError(f"lam must be > 0 for the incompressible model, got {bad!r}")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        e_tr = translational_energy(params, arr["u"], arr["p_u"], arr["p_v"], arr["p_alpha"])
+    A3s = 2.0 * mR2 * np.asarray(e_tr) + arr["p_alpha"] ** 2 + params.kappa[2]
+    for s, A3 in zip(states, A3s, strict=True):
         if not (A3 > 0.0 and math.isfinite(A3)):
             tms.append(None)
             continue

@@ -207,7 +207,7 @@ class ExactInternal:
             for lo, hi in zip(np.r_[0, runs], np.r_[runs, p.size], strict=False):
                 vals[lo:hi] = B[:, lo:hi].T @ self.coef[p[lo]]
         else:
-            vals = np.einsum("ks,skf->sf", B, self.coef[p])
+            vals = (B.T[:, None, :] @ self.coef[p])[:, 0, :]
         if wraps is not None:
             vals[:, 2:] += wraps[:, None] * self.increment[b]
         return tuple(vals[:, i].reshape(shape) for i in range(4))  # type: ignore[return-value]
@@ -344,7 +344,7 @@ def _pieces(
         a_rate = (y * pa + pb) / den
         b_rate = (pa + y * pb) / den
     vals = np.stack([lam, p_lam, a_rate, b_rate], axis=-1)  # (P, d + 1, 4)
-    c = np.einsum("kj,pjf->pkf", coefficient_matrix(d), vals)
+    c = coefficient_matrix(d) @ vals  # (P, d + 1, 4), one batched matrix product
     finite = np.all(np.isfinite(c), axis=(1, 2))
     c = np.where(np.isfinite(c), c, 0.0)
     size = np.max(np.abs(c), axis=1)
@@ -359,5 +359,5 @@ def _pieces(
     ratio = np.where(finite, ratio, np.inf)
     out = np.zeros((P, d + 2, 4))
     out[:, : d + 1, :2] = c[:, :, :2]
-    out[:, :, 2:] = np.einsum("kj,pjf->pkf", antiderivative_matrix(d), c[:, :, 2:]) * half[:, None, None]
+    out[:, :, 2:] = (antiderivative_matrix(d) @ c[:, :, 2:]) * half[:, None, None]
     return out, ratio
