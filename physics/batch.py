@@ -17,14 +17,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import SingularMotion
-from .hamiltonian import barrier_W, internal_energy, translational_energy
+from .hamiltonian import internal_energy, translational_energy
 from .internal import InternalMotion
 from .internal_exact import ExactInternal
 from .jacobi import UNSUPPORTED, JacobiForms
 from .params import Params, State, check_model
 from .simulate import check_times, simulate
 from .trajectory import COLUMNS
-from .translation import TranslationalMotion, elementary_F
+from .translation import TranslationalMotion
 
 __all__ = ["BatchTrajectory", "simulate_batch"]
 
@@ -119,7 +119,12 @@ def simulate_batch(
     ii = np.flatnonzero(fast)
     if ii.size:
         tm_f = [tms[i] for i in ii]
-        _translation_stacked(params, tm_f, np.array([states[i].alpha for i in ii]), t, ii, col)
+        stacked = TranslationalMotion.stack(tm_f)  # type: ignore[arg-type]
+        u, v, alpha_tr, p_u = stacked.evaluate(t[None, :])
+        col["u"][ii], col["v"][ii], col["p_u"][ii] = u, v, p_u
+        col["alpha"][ii] = np.array([states[i].alpha for i in ii])[:, None] + alpha_tr
+        col["p_v"][ii] = stacked.p_v + 0.0 * u
+        col["p_alpha"][ii] = stacked.p_alpha + 0.0 * u
         t_lo = np.array([tm.singular_times()[0] for tm in tm_f])  # type: ignore[union-attr]
         t_hi = np.array([tm.singular_times()[1] for tm in tm_f])  # type: ignore[union-attr]
         kind_lo, kind_hi = ["pole"] * ii.size, ["pole"] * ii.size
@@ -186,44 +191,3 @@ def simulate_batch(
         t=t, valid=valid, singular_t=sing_t, singular_kind=tuple(sing_kind), params=params, model=model,
         method=method, **col,
     )  # fmt: skip
-
-
-def _translation_stacked(
-    params: Params,
-    tms: list[TranslationalMotion],
-    alpha0: Array,
-    t: Array,
-    rows: NDArray[np.intp],
-    col: dict[str, Array],
-) -> None:
-    """u, v, alpha_tr, p_u, p_v, p_alpha of bodies whose poles are both of the regular
-    ("circ") kind, as (len(tms), T) arrays written into ``col`` at ``rows``."""
-    g = lambda name: np.array([getattr(tm, name) for tm in tms])[:, None]  # noqa: E731
-    gp = lambda pole, name: np.array([getattr(getattr(tm, pole), name) for tm in tms])[:, None]  # noqa: E731
-    omega, theta0, A = g("omega"), g("theta0"), g("A")
-    p_v, p_alpha, v0 = g("p_v"), g("p_alpha"), g("v0")
-    th = omega * t[None, :] + theta0
-    omx = gp("south", "nearest") + 2.0 * A * np.sin(0.25 * np.pi - 0.5 * th) ** 2
-    opx = gp("north", "nearest") + 2.0 * A * np.sin(0.25 * np.pi + 0.5 * th) ** 2
-    u = 2.0 * np.arctan2(np.sqrt(opx), np.sqrt(omx))
-
-    def F(pole: str, theta: Array) -> Array:
-        return gp(pole, "coef") * elementary_F(theta + gp(pole, "shift"), gp(pole, "rho"))
-
-    fs = F("south", th) - F("south", theta0)
-    fn = F("north", th) - F("north", theta0)
-    scale = 1.0 / (2.0 * params.mR2 * omega)
-    v = v0 + scale * (fs + fn)
-    alpha_tr = -p_alpha * t[None, :] / params.mR2 + scale * (fn - fs)
-    sin_u = np.sqrt(opx * omx)
-    xd = A * omega * np.cos(th)
-    w = barrier_W(params, opx, omx, p_v, p_alpha)
-    C1sq = g("A3") - p_alpha**2 - params.kappa[2]
-    limit = np.sign(xd) * np.sqrt(np.maximum(C1sq - np.asarray(w), 0.0))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        direct = params.mR2 * xd / sin_u
-    p_u = np.where(sin_u > 1e-7, direct, limit)
-    col["u"][rows], col["v"][rows], col["p_u"][rows] = u, v, p_u
-    col["alpha"][rows] = alpha0[:, None] + alpha_tr
-    col["p_v"][rows] = p_v + 0.0 * th
-    col["p_alpha"][rows] = p_alpha + 0.0 * th

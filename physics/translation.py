@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -96,7 +97,9 @@ class _Pole:
 class TranslationalMotion:
     """The translational motion of one state, evaluated in closed form at any time.
 
-    Built with :meth:`from_state`. Only A3 > 0 (oscillation in x) is handled here; with
+    Built with :meth:`from_state`; :meth:`stack` puts many motions (both poles of the
+    regular "circ" kind) into one whose fields are (N, 1) arrays, evaluated at once on
+    times of shape (T,) or (N, T). Only A3 > 0 (oscillation in x) is handled here; with
     A3 <= 0 the body always falls into a pole (see :meth:`singular_times`).
     """
 
@@ -182,6 +185,24 @@ class TranslationalMotion:
             north=poles[1],
         )
 
+    @classmethod
+    def stack(cls, motions: list[TranslationalMotion]) -> TranslationalMotion:
+        """N motions as one with (N, 1) array fields (all poles must be of the "circ" kind)."""
+        if any(m.south.kind != "circ" or m.north.kind != "circ" for m in motions):
+            raise ValueError("only motions whose poles are both of the regular kind can be stacked")
+
+        def col(objs: list[Any], name: str) -> Array:
+            return np.array([getattr(o, name) for o in objs], dtype=float)[:, None]
+
+        poles = {}
+        for side in ("south", "north"):
+            objs = [getattr(m, side) for m in motions]
+            fields = {f: col(objs, f) for f in ("b", "shift", "N", "K", "coef", "rho", "nearest", "s_log", "q")}
+            poles[side] = _Pole(kind="circ", **fields)  # type: ignore[arg-type]
+        names = ("p_v", "p_alpha", "v0", "A1", "A2", "A3", "x_c", "A", "omega", "theta0")
+        scalars = {f: col(motions, f) for f in names}
+        return cls(params=motions[0].params, **scalars, **poles)  # type: ignore[arg-type]
+
     # -- the motion -------------------------------------------------------------------
     @property
     def period(self) -> float:
@@ -200,12 +221,14 @@ class TranslationalMotion:
         """x(t) = -cos u(t)."""
         return self.x_c + self.A * np.sin(self.theta(t))
 
-    def one_pm_x(self, t: ArrayLike) -> tuple[Array, Array]:
-        """(1 + x, 1 - x) at t as sums of non-negative terms (no cancellation at a pole)."""
-        th = self.theta(t)
+    def _one_pm_x(self, th: Array) -> tuple[Array, Array]:
         omx = self.south.nearest + 2.0 * self.A * np.sin(0.25 * np.pi - 0.5 * th) ** 2
         opx = self.north.nearest + 2.0 * self.A * np.sin(0.25 * np.pi + 0.5 * th) ** 2
         return opx, omx
+
+    def one_pm_x(self, t: ArrayLike) -> tuple[Array, Array]:
+        """(1 + x, 1 - x) at t as sums of non-negative terms (no cancellation at a pole)."""
+        return self._one_pm_x(self.theta(t))
 
     def xdot(self, t: ArrayLike) -> Array:
         """dx/dt."""
@@ -216,23 +239,21 @@ class TranslationalMotion:
         opx, omx = self.one_pm_x(t)
         return 2.0 * np.arctan2(np.sqrt(opx), np.sqrt(omx))
 
-    def angles(self, t: ArrayLike) -> tuple[Array, Array]:
-        """(v(t), alpha_tr(t)): eq71 and the translational part of eq72, alpha_tr(0) = 0."""
-        t = np.asarray(t, dtype=float)
-        th = self.theta(t)
+    def _angles(self, t: Array, th: Array) -> tuple[Array, Array]:
         th0 = np.asarray(self.theta0)
         fs = self.south.F(th) - self.south.F(th0)
         fn = self.north.F(th) - self.north.F(th0)
         scale = 1.0 / (2.0 * self.params.mR2 * self.omega)
-        v = self.v0 + scale * (fs + fn)
-        alpha_tr = -self.p_alpha * t / self.params.mR2 + scale * (fn - fs)
-        return v, alpha_tr
+        return self.v0 + scale * (fs + fn), -self.p_alpha * t / self.params.mR2 + scale * (fn - fs)
 
-    def p_u(self, t: ArrayLike) -> Array:
-        """p_u = m R^2 du/dt = m R^2 (dx/dt) / sin u, with its limit at a pole passage."""
-        opx, omx = self.one_pm_x(t)
+    def angles(self, t: ArrayLike) -> tuple[Array, Array]:
+        """(v(t), alpha_tr(t)): eq71 and the translational part of eq72, alpha_tr(0) = 0."""
+        t = np.asarray(t, dtype=float)
+        return self._angles(t, self.theta(t))
+
+    def _p_u(self, th: Array, opx: Array, omx: Array) -> Array:
         sin_u = np.sqrt(opx * omx)
-        xd = self.xdot(t)
+        xd = self.A * self.omega * np.cos(th)
         w = barrier_W(self.params, opx, omx, self.p_v, self.p_alpha)
         C1sq = self.A3 - self.p_alpha**2 - self.params.kappa[2]
         limit = np.sign(xd) * np.sqrt(np.maximum(C1sq - np.asarray(w), 0.0))
@@ -240,29 +261,19 @@ class TranslationalMotion:
             direct = self.params.mR2 * xd / sin_u
         return np.where(sin_u > 1e-7, direct, limit)
 
+    def p_u(self, t: ArrayLike) -> Array:
+        """p_u = m R^2 du/dt = m R^2 (dx/dt) / sin u, with its limit at a pole passage."""
+        th = self.theta(t)
+        return self._p_u(th, *self._one_pm_x(th))
+
     def evaluate(self, t: ArrayLike) -> tuple[Array, Array, Array, Array]:
         """(u, v, alpha_tr, p_u) at t: :meth:`u`, :meth:`angles` and :meth:`p_u` in one pass
         (the phase and 1 +/- x are computed once)."""
         t = np.asarray(t, dtype=float)
         th = self.theta(t)
-        half = 0.5 * th
-        omx = self.south.nearest + 2.0 * self.A * np.sin(0.25 * np.pi - half) ** 2
-        opx = self.north.nearest + 2.0 * self.A * np.sin(0.25 * np.pi + half) ** 2
-        u = 2.0 * np.arctan2(np.sqrt(opx), np.sqrt(omx))
-        th0 = np.asarray(self.theta0)
-        fs = self.south.F(th) - self.south.F(th0)
-        fn = self.north.F(th) - self.north.F(th0)
-        scale = 1.0 / (2.0 * self.params.mR2 * self.omega)
-        v = self.v0 + scale * (fs + fn)
-        alpha_tr = -self.p_alpha * t / self.params.mR2 + scale * (fn - fs)
-        sin_u = np.sqrt(opx * omx)
-        xd = self.A * self.omega * np.cos(th)
-        w = barrier_W(self.params, opx, omx, self.p_v, self.p_alpha)
-        C1sq = self.A3 - self.p_alpha**2 - self.params.kappa[2]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            direct = self.params.mR2 * xd / sin_u
-        p_u = np.where(sin_u > 1e-7, direct, np.sign(xd) * np.sqrt(np.maximum(C1sq - np.asarray(w), 0.0)))
-        return u, v, alpha_tr, p_u
+        opx, omx = self._one_pm_x(th)
+        v, alpha_tr = self._angles(t, th)
+        return 2.0 * np.arctan2(np.sqrt(opx), np.sqrt(omx)), v, alpha_tr, self._p_u(th, opx, omx)
 
     # -- parametric forms (eq69 / eq79, eq71 / eq80, eq72 / eq81) --------------------------
     def theta_of_x(self, x: ArrayLike, branch: int = 1) -> Array:
