@@ -20,9 +20,11 @@ def test_zero_spread_is_n_copies_of_the_current_case() -> None:
     spread of positions is zero."""
     motion = compute_motion(load_preset("deforming").setup, 400)
     data = compute_ensemble(motion.setup, motion.t0, motion.t1, 5, 0.0, frames=50)
-    assert np.allclose(data.positions, data.positions[:, :1], atol=1e-6)
-    assert np.max(data.spread_deg) < 1e-3
+    assert np.allclose(data.positions, data.positions[:, :1], atol=1e-6)  # float32 storage: ~1e-7 R
+    assert np.max(data.spread_deg) < 1e-3  # arccos of a float64 dot product ~1: ~1e-8 rad
     # body 0 follows simulate's own trajectory of the case
+    # the two grids differ (50 vs 400 samples): the nearest sample is at most one step of the
+    # 400-sample grid away, along which the body moves by less than 2e-2 R
     k = np.searchsorted(motion.traj.t, data.t[-1])
     assert np.allclose(data.positions[-1, 0], motion.traj.position[min(k, len(motion.traj) - 1)], atol=2e-2)
 

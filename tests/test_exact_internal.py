@@ -2,7 +2,10 @@
 
 Reference: DOP853 at rtol = atol = 1e-13 on Hamilton's equations of the lambda terms of
 eq55 (physics.internal), whose own error over these spans is ~1e-11; the issue's bar is
-1e-9, which leaves a factor ~100. Regimes are built from the potential
+1e-9, which leaves a factor ~100. Identities within the exact path itself (turning
+point, collapse time against the quadrature, period, quasi-periodicity, batch against single
+calls) are held to 1e-11 .. 1e-13: the rounding of the closed forms plus the 1e-14
+Chebyshev tail, times the size of the quantity. Regimes are built from the potential
 V(lam) = sigma1 / (2 I y) + S2 / (8 I sinh^2) + S3 / (8 I cosh^2) of eq55.
 """
 
