@@ -516,6 +516,8 @@ class Session:
             return
         self._ens_gen += 1
         m = self.motion
+        self.ens_data = None  # the old bodies belong to other constants: hide them meanwhile
+        self.ens_view.hide()
         self.gui_ens_summary.content = f"Computing {self.ens_n} bodies…"
         fut = _WORKERS.submit(compute_ensemble, m.setup, m.t0, m.t1, self.ens_n, self.ens_spread)
         self._ens_job = (self._ens_gen, fut)
