@@ -292,3 +292,17 @@ def test_batch_with_a_grazing_body_falls_back_and_stays_correct() -> None:
     assert bt.singular_kind[1] == "collapse" and bt.singular_t[1] == exc.value.t
     n = len(exc.value.trajectory)
     assert bt.valid[1].sum() == n and np.allclose(bt.lam[1][:n], exc.value.trajectory.lam, atol=1e-12)
+
+
+@pytest.mark.parametrize("dE", [-1e-4, -1e-9, -1e-12, 0.0, 1e-12, 1e-9, 1e-4])
+def test_through_the_separatrix(dE: float) -> None:
+    """Energies just below the potential's local maximum (bounded, m -> 1 from below) and just
+    above it (one real root, m -> 1 from below again): the classification switches and the
+    exact motion stays within 1e-9 of DOP853 on both sides, down to offsets of 1e-12."""
+    top = minimize_scalar(lambda x: -V(WELL, x), bounds=(0.6, 2.0), method="bounded", options={"xatol": 1e-12})
+    v_max = V(WELL, float(top.x))
+    lam0 = 0.6
+    p0 = math.sqrt(2.0 * WELL.I * math.cosh(2 * lam0) * (v_max + dE - V(WELL, lam0)))
+    fo, _ = forms_of(WELL, lam0, p0, 0.0, 0.0)
+    assert fo.form[0] == (BOUNDED if dE < 0 else ONE_ROOT)
+    assert compare(WELL, lam0, p0, 0.0, 0.0, np.linspace(-6.0, 6.0, 200)) < TOL
