@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 import physics as ph
 
-from .geometry import body_axes, disc_mesh
+from .geometry import body_axes, disc_mesh, quat_from_matrix
 from .setup import Setup
 
 __all__ = [
@@ -92,67 +92,6 @@ class EnsembleData:
         )
 
 
-def quats_from_axes(a1: Array, a2: Array, a3: Array) -> Array:
-    """Unit quaternions (w, x, y, z) of the rotations with columns (a1, a2, a3), vectorised
-    (Shepperd's method, branch per element); inputs (..., 3), output (..., 4)."""
-    m = np.stack([a1, a2, a3], axis=-1)
-    m00, m11, m22 = m[..., 0, 0], m[..., 1, 1], m[..., 2, 2]
-    tr = m00 + m11 + m22
-    cands = []
-    s = 2.0 * np.sqrt(np.maximum(1.0 + tr, 1e-300))
-    cands.append(
-        np.stack(
-            [
-                0.25 * s,
-                (m[..., 2, 1] - m[..., 1, 2]) / s,
-                (m[..., 0, 2] - m[..., 2, 0]) / s,
-                (m[..., 1, 0] - m[..., 0, 1]) / s,
-            ],
-            -1,
-        )
-    )
-    s = 2.0 * np.sqrt(np.maximum(1.0 + m00 - m11 - m22, 1e-300))
-    cands.append(
-        np.stack(
-            [
-                (m[..., 2, 1] - m[..., 1, 2]) / s,
-                0.25 * s,
-                (m[..., 0, 1] + m[..., 1, 0]) / s,
-                (m[..., 0, 2] + m[..., 2, 0]) / s,
-            ],
-            -1,
-        )
-    )
-    s = 2.0 * np.sqrt(np.maximum(1.0 + m11 - m00 - m22, 1e-300))
-    cands.append(
-        np.stack(
-            [
-                (m[..., 0, 2] - m[..., 2, 0]) / s,
-                (m[..., 0, 1] + m[..., 1, 0]) / s,
-                0.25 * s,
-                (m[..., 1, 2] + m[..., 2, 1]) / s,
-            ],
-            -1,
-        )
-    )
-    s = 2.0 * np.sqrt(np.maximum(1.0 + m22 - m00 - m11, 1e-300))
-    cands.append(
-        np.stack(
-            [
-                (m[..., 1, 0] - m[..., 0, 1]) / s,
-                (m[..., 0, 2] + m[..., 2, 0]) / s,
-                (m[..., 1, 2] + m[..., 2, 1]) / s,
-                0.25 * s,
-            ],
-            -1,
-        )
-    )
-    pick = np.where(tr > 0, 0, np.where((m00 > m11) & (m00 > m22), 1, np.where(m11 > m22, 2, 3)))
-    q = np.take_along_axis(np.stack(cands, axis=-2), pick[..., None, None], axis=-2)[..., 0, :]
-    q /= np.linalg.norm(q, axis=-1, keepdims=True)
-    return q * np.where(q[..., :1] < 0, -1.0, 1.0)
-
-
 def compute_ensemble(setup: Setup, t0: float, t1: float, n: int, spread: float, frames: int = FRAMES) -> EnsembleData:
     """Simulate the ensemble of :func:`ensemble_states` on [t0, t1] at ``frames`` samples."""
     params, states = ensemble_states(setup, n, spread)
@@ -178,7 +117,7 @@ def compute_ensemble(setup: Setup, t0: float, t1: float, n: int, spread: float, 
     return EnsembleData(
         t=t,
         positions=pos.astype(np.float32),
-        wxyz=quats_from_axes(a1, a2, a3).astype(np.float32),
+        wxyz=quat_from_matrix(np.stack([a1, a2, a3], axis=-1)).astype(np.float32),
         stretch=stretch.astype(np.float32),
         mark=mark.astype(np.float32),
         spread_deg=spread_deg,

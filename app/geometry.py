@@ -84,28 +84,30 @@ def body_axes(u: ArrayLike, v: ArrayLike, alpha: ArrayLike) -> tuple[Array, Arra
 
 
 def quat_from_matrix(Rm: ArrayLike) -> Array:
-    """Unit quaternion (w, x, y, z) of rotation matrices (..., 3, 3) (Shepperd's method)."""
-    Rm = np.asarray(Rm, dtype=float)
-    batch = Rm.shape[:-2]
-    M = Rm.reshape(-1, 3, 3)
-    out = np.empty((M.shape[0], 4))
-    for i, m in enumerate(M):
-        tr = m[0, 0] + m[1, 1] + m[2, 2]
-        if tr > 0:
-            s = 2.0 * np.sqrt(1.0 + tr)
-            q = (0.25 * s, (m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s)
-        elif m[0, 0] > m[1, 1] and m[0, 0] > m[2, 2]:
-            s = 2.0 * np.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2])
-            q = ((m[2, 1] - m[1, 2]) / s, 0.25 * s, (m[0, 1] + m[1, 0]) / s, (m[0, 2] + m[2, 0]) / s)
-        elif m[1, 1] > m[2, 2]:
-            s = 2.0 * np.sqrt(1.0 + m[1, 1] - m[0, 0] - m[2, 2])
-            q = ((m[0, 2] - m[2, 0]) / s, (m[0, 1] + m[1, 0]) / s, 0.25 * s, (m[1, 2] + m[2, 1]) / s)
-        else:
-            s = 2.0 * np.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1])
-            q = ((m[1, 0] - m[0, 1]) / s, (m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, 0.25 * s)
-        q = np.array(q)
-        out[i] = q / np.linalg.norm(q) * (1.0 if q[0] >= 0 else -1.0)
-    return out.reshape(*batch, 4)
+    """Unit quaternions (w, x, y, z), w >= 0, of rotation matrices (..., 3, 3), vectorised
+    (Shepperd's method: of the four forms, each element takes the best-conditioned one)."""
+    m = np.asarray(Rm, dtype=float)
+    m00, m11, m22 = m[..., 0, 0], m[..., 1, 1], m[..., 2, 2]
+    tr = m00 + m11 + m22
+    d21, d02, d10 = m[..., 2, 1] - m[..., 1, 2], m[..., 0, 2] - m[..., 2, 0], m[..., 1, 0] - m[..., 0, 1]
+    s01, s02, s12 = m[..., 0, 1] + m[..., 1, 0], m[..., 0, 2] + m[..., 2, 0], m[..., 1, 2] + m[..., 2, 1]
+    s0 = 2.0 * np.sqrt(np.maximum(1.0 + tr, 1e-300))
+    s1 = 2.0 * np.sqrt(np.maximum(1.0 + m00 - m11 - m22, 1e-300))
+    s2 = 2.0 * np.sqrt(np.maximum(1.0 + m11 - m00 - m22, 1e-300))
+    s3 = 2.0 * np.sqrt(np.maximum(1.0 + m22 - m00 - m11, 1e-300))
+    forms = np.stack(
+        [
+            np.stack([0.25 * s0, d21 / s0, d02 / s0, d10 / s0], -1),
+            np.stack([d21 / s1, 0.25 * s1, s01 / s1, s02 / s1], -1),
+            np.stack([d02 / s2, s01 / s2, 0.25 * s2, s12 / s2], -1),
+            np.stack([d10 / s3, s02 / s3, s12 / s3, 0.25 * s3], -1),
+        ],
+        axis=-2,
+    )
+    pick = np.where(tr > 0, 0, np.where((m00 > m11) & (m00 > m22), 1, np.where(m11 > m22, 2, 3)))
+    q = np.take_along_axis(forms, pick[..., None, None], axis=-2)[..., 0, :]
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    return q * np.where(q[..., :1] < 0, -1.0, 1.0)
 
 
 def material_points_local(beta: float, lam: float, eps: float, angles: ArrayLike) -> Array:

@@ -42,7 +42,6 @@ Array = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 
 REST, BOUNDED, ESCAPE, ONE_ROOT, UNSUPPORTED = 0, 1, 2, 3, -1
-FORM_NAMES = {REST: "rest", BOUNDED: "bounded", ESCAPE: "escape", ONE_ROOT: "one real root", UNSUPPORTED: "unsupported"}
 
 
 @dataclass(frozen=True)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.ensemble import LIFT, compute_ensemble, ensemble_states, quats_from_axes
+from app.ensemble import LIFT, compute_ensemble, ensemble_states
 from app.geometry import quat_from_matrix
 from app.headless import HeadlessClient
 from app.presets import load_preset
@@ -48,12 +48,24 @@ def test_bad_ensemble_inputs_are_refused() -> None:
         ensemble_states(setup, 10, 1.5)
 
 
-def test_vectorised_quaternions_match_the_reference() -> None:
+def test_batched_quaternions_match_single_ones() -> None:
     rng = np.random.default_rng(3)
     q, _ = np.linalg.qr(rng.standard_normal((50, 3, 3)))
     q *= np.sign(np.linalg.det(q))[:, None, None]
-    got = quats_from_axes(q[..., 0], q[..., 1], q[..., 2])
-    assert np.allclose(got, quat_from_matrix(q), atol=1e-12)
+    flips = np.array([np.diag(d) for d in ((1, -1, -1), (-1, 1, -1), (-1, -1, 1))], dtype=float)
+    q = np.concatenate([q, flips])  # half turns: the three branches with trace -1
+    got = quat_from_matrix(q)  # all at once, as the ensemble calls it
+    assert np.allclose(got, np.array([quat_from_matrix(m) for m in q]), atol=1e-12)
+    w, x, y, z = np.moveaxis(got, -1, 0)
+    back = np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        -2,
+    )
+    assert np.allclose(back, q, atol=1e-12)  # each quaternion rotates back to its matrix
 
 
 def test_ensemble_view_draws_n_bodies_with_two_batched_objects(viewer: Viewer) -> None:
