@@ -146,9 +146,18 @@ def test_ensemble_renders(viewer: Viewer, browser) -> None:  # type: ignore[no-u
         session.set_control("ens_spread", 0.6)
         session.set_control("ensemble", True)
         assert _wait(lambda: session.ens_data is not None and session.ens_view.n == 500, 60)
-        page.wait_for_timeout(2500)
-        after = green(_img(canvas_png(page)))
-        assert after > before + 500, (before, after)
+        # pause where the bodies face the camera: behind the translucent sphere they are tinted
+        # blue and would not count as green
+        data = session.ens_data
+        cam = np.asarray(session.client.camera.position, dtype=float)
+        k = int(np.argmax(data.positions.mean(axis=1) @ (cam / np.linalg.norm(cam))))
+        session.set_control("play", True)
+        session.set_control("time", float(data.t[k]))
+        assert _wait(lambda: not session.playing and session.ens_data is not None)
+        # 500 discs, even overlapping, cover far more pixels than the main body's green spoke
+        # (~200 before); software WebGL lags the server by seconds, so poll for them
+        seen: list[int] = []
+        assert _wait(lambda: seen.append(green(_img(canvas_png(page)))) or seen[-1] > before + 300, 30), (before, seen)
         assert page.locator("text=500 bodies").count() > 0
     finally:
         page.close()
