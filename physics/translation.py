@@ -221,14 +221,20 @@ class TranslationalMotion:
         """x(t) = -cos u(t)."""
         return self.x_c + self.A * np.sin(self.theta(t))
 
-    def _one_pm_x(self, th: Array) -> tuple[Array, Array]:
-        omx = self.south.nearest + 2.0 * self.A * np.sin(0.25 * np.pi - 0.5 * th) ** 2
-        opx = self.north.nearest + 2.0 * self.A * np.sin(0.25 * np.pi + 0.5 * th) ** 2
+    def _one_pm_x(self, sin_th: Array, cos_th: Array) -> tuple[Array, Array]:
+        """(1 + x, 1 - x) from sin and cos of the phase: x_min/x_max's distance to the pole
+        plus A (1 +/- sin theta), where 1 - |sin| = cos^2 / (1 + |sin|) has no cancellation."""
+        big = 1.0 + np.abs(sin_th)
+        small = cos_th * cos_th / big
+        up = sin_th > 0.0
+        opx = self.north.nearest + self.A * np.where(up, big, small)
+        omx = self.south.nearest + self.A * np.where(up, small, big)
         return opx, omx
 
     def one_pm_x(self, t: ArrayLike) -> tuple[Array, Array]:
         """(1 + x, 1 - x) at t as sums of non-negative terms (no cancellation at a pole)."""
-        return self._one_pm_x(self.theta(t))
+        th = self.theta(t)
+        return self._one_pm_x(np.sin(th), np.cos(th))
 
     def xdot(self, t: ArrayLike) -> Array:
         """dx/dt."""
@@ -237,43 +243,62 @@ class TranslationalMotion:
     def u(self, t: ArrayLike) -> Array:
         """Polar angle u(t) in [0, pi], from 1 +/- x (accurate near both poles)."""
         opx, omx = self.one_pm_x(t)
-        return 2.0 * np.arctan2(np.sqrt(opx), np.sqrt(omx))
+        return np.arctan2(np.sqrt(opx * omx), 0.5 * (omx - opx))
 
-    def _angles(self, t: Array, th: Array) -> tuple[Array, Array]:
-        th0 = np.asarray(self.theta0)
-        fs = self.south.F(th) - self.south.F(th0)
-        fn = self.north.F(th) - self.north.F(th0)
+    def _angles(self, t: Array, th: Array, sin_th: Array, cos_th: Array) -> tuple[Array, Array]:
+        s, n = self.south, self.north
+        if s.kind == "circ" and n.kind == "circ":
+            # elementary_F at psi = theta + pi/2 (south), theta - pi/2 (north), whose sin and
+            # cos are +cos, -sin and -cos, +sin of theta (the constants pi/2 cancel below)
+            th0 = np.asarray(self.theta0)
+            s0, c0 = np.sin(th0), np.cos(th0)
+            fs = s.coef * (th - th0 - 2.0 * (np.arctan2(s.rho * cos_th, 1.0 - s.rho * sin_th)
+                                             - np.arctan2(s.rho * c0, 1.0 - s.rho * s0)))
+            fn = n.coef * (th - th0 - 2.0 * (np.arctan2(-n.rho * cos_th, 1.0 + n.rho * sin_th)
+                                             - np.arctan2(-n.rho * c0, 1.0 + n.rho * s0)))
+        else:
+            th0 = np.asarray(self.theta0)
+            fs = s.F(th) - s.F(th0)
+            fn = n.F(th) - n.F(th0)
         scale = 1.0 / (2.0 * self.params.mR2 * self.omega)
         return self.v0 + scale * (fs + fn), -self.p_alpha * t / self.params.mR2 + scale * (fn - fs)
 
     def angles(self, t: ArrayLike) -> tuple[Array, Array]:
         """(v(t), alpha_tr(t)): eq71 and the translational part of eq72, alpha_tr(0) = 0."""
         t = np.asarray(t, dtype=float)
-        return self._angles(t, self.theta(t))
+        th = self.theta(t)
+        return self._angles(t, th, np.sin(th), np.cos(th))
 
-    def _p_u(self, th: Array, opx: Array, omx: Array) -> Array:
-        sin_u = np.sqrt(opx * omx)
-        xd = self.A * self.omega * np.cos(th)
+    def _p_u(self, cos_th: Array, opx: Array, omx: Array, sin_u: Array) -> Array:
+        xd = self.A * self.omega * cos_th
+        with np.errstate(divide="ignore", invalid="ignore"):
+            direct = self.params.mR2 * xd / sin_u
+        near = sin_u <= 1e-7
+        if not np.any(near):
+            return direct
         w = barrier_W(self.params, opx, omx, self.p_v, self.p_alpha)
         C1sq = self.A3 - self.p_alpha**2 - self.params.kappa[2]
         limit = np.sign(xd) * np.sqrt(np.maximum(C1sq - np.asarray(w), 0.0))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            direct = self.params.mR2 * xd / sin_u
-        return np.where(sin_u > 1e-7, direct, limit)
+        return np.where(near, limit, direct)
 
     def p_u(self, t: ArrayLike) -> Array:
         """p_u = m R^2 du/dt = m R^2 (dx/dt) / sin u, with its limit at a pole passage."""
         th = self.theta(t)
-        return self._p_u(th, *self._one_pm_x(th))
+        sin_th, cos_th = np.sin(th), np.cos(th)
+        opx, omx = self._one_pm_x(sin_th, cos_th)
+        return self._p_u(cos_th, opx, omx, np.sqrt(opx * omx))
 
     def evaluate(self, t: ArrayLike) -> tuple[Array, Array, Array, Array]:
         """(u, v, alpha_tr, p_u) at t: :meth:`u`, :meth:`angles` and :meth:`p_u` in one pass
-        (the phase and 1 +/- x are computed once)."""
+        (the phase, its sine and cosine, and 1 +/- x are computed once)."""
         t = np.asarray(t, dtype=float)
         th = self.theta(t)
-        opx, omx = self._one_pm_x(th)
-        v, alpha_tr = self._angles(t, th)
-        return 2.0 * np.arctan2(np.sqrt(opx), np.sqrt(omx)), v, alpha_tr, self._p_u(th, opx, omx)
+        sin_th, cos_th = np.sin(th), np.cos(th)
+        opx, omx = self._one_pm_x(sin_th, cos_th)
+        sin_u = np.sqrt(opx * omx)
+        v, alpha_tr = self._angles(t, th, sin_th, cos_th)
+        u = np.arctan2(sin_u, 0.5 * (omx - opx))
+        return u, v, alpha_tr, self._p_u(cos_th, opx, omx, sin_u)
 
     # -- parametric forms (eq69 / eq79, eq71 / eq80, eq72 / eq81) --------------------------
     def theta_of_x(self, x: ArrayLike, branch: int = 1) -> Array:
