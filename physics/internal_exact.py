@@ -56,7 +56,8 @@ class ExactInternal:
     t_start: Array  # (N,) start of the tabulated window (0 for periodic bodies)
     t_stop: Array  # (N,) its end (one period for periodic bodies)
     piece_body: NDArray[np.intp]  # (P,)
-    piece_t: Array  # (P, 2): [t_a, t_b]
+    piece_ta: Array  # (P,) start time of each piece
+    piece_tb: Array  # (P,) its end time
     coef: Array  # (P, DEGREE + 2, 4): lambda, p_lambda, alpha_int, beta
     key: Array  # (P,) sorted search key body + fraction of the window
     first: NDArray[np.intp]  # (N,) first piece of each body
@@ -163,7 +164,7 @@ class ExactInternal:
         key = piece_body + 0.5 * (piece_t[:, 0] - t_start[piece_body]) / span[piece_body]
         return cls(
             forms=forms, p_alpha=p_alpha, p_beta=p_beta, t_start=t_start, t_stop=t_stop,
-            piece_body=piece_body, piece_t=piece_t, coef=coef, key=key, first=first, count=count,
+            piece_body=piece_body, piece_ta=piece_t[:, 0].copy(), piece_tb=piece_t[:, 1].copy(), coef=coef, key=key, first=first, count=count,
             increment=total,
         )  # fmt: skip
 
@@ -179,38 +180,51 @@ class ExactInternal:
         """
         t = np.asarray(times, dtype=float)
         n = self.first.size
-        if bodies is None:
-            b = np.repeat(np.arange(n), t.size)
-            tt = np.tile(t, n)
+        if bodies is None:  # every body at every time: per-body constants broadcast as (N, 1)
             shape: tuple[int, ...] = (n, t.size)
+            b: NDArray[np.intp] | None = None
+            tt = np.broadcast_to(t, shape)
+
+            def per_sample(arr: Array) -> Array:
+                return arr[:, None]
         else:
             b = np.asarray(bodies, dtype=np.intp).ravel()
             tt = t.ravel()
             shape = t.shape
-        per = self.forms.periodic[b]
-        if per.any():
-            period = np.where(per, self.t_stop[b], 1.0)
-            wraps = np.where(per, np.floor(tt / period), 0.0)
+
+            def per_sample(arr: Array) -> Array:
+                return arr[b]
+
+        periodic = self.forms.periodic
+        if periodic.any():
+            period = per_sample(np.where(periodic, self.t_stop, 1.0))
+            wraps = np.where(per_sample(periodic), np.floor(tt / period), 0.0)
             tr = tt - wraps * period
         else:
             wraps, tr = None, tt
-        span = np.maximum(self.t_stop - self.t_start, 1e-300)[b]
-        key = b + 0.5 * np.clip((tr - self.t_start[b]) / span, 0.0, 1.0)
-        p = np.searchsorted(self.key, key, side="right") - 1
-        p = np.clip(p, self.first[b], self.first[b] + self.count[b] - 1)
-        ta, tb = self.piece_t[p, 0], self.piece_t[p, 1]
+        start = per_sample(self.t_start)
+        span = per_sample(np.maximum(self.t_stop - self.t_start, 1e-300))
+        body = np.arange(n, dtype=float)[:, None] if b is None else b
+        frac = np.minimum(np.maximum((tr - start) / span, 0.0), 1.0)
+        p = np.searchsorted(self.key, (body + 0.5 * frac).ravel(), side="right") - 1
+        first = per_sample(self.first)
+        p = np.minimum(np.maximum(p.reshape(frac.shape), first), first + per_sample(self.count) - 1).ravel()
+        ta, tb = self.piece_ta[p], self.piece_tb[p]
+        tr = tr.ravel()
         x = (2.0 * tr - (ta + tb)) / (tb - ta)
         B = basis(x, DEGREE + 2)
-        runs = np.flatnonzero(np.diff(p)) + 1
-        if runs.size < 64:  # few runs of equal pieces (one body, sorted times): small matmuls
-            vals = np.empty((p.size, 4))
-            for lo, hi in zip(np.r_[0, runs], np.r_[runs, p.size], strict=False):
-                vals[lo:hi] = B[:, lo:hi].T @ self.coef[p[lo]]
+        runs = np.flatnonzero(p[1:] != p[:-1]) + 1
+        if runs.size < 64:  # few runs of equal pieces (e.g. one body, sorted times): small matmuls
+            vals = np.empty((4, p.size))
+            edges = [0, *runs.tolist(), p.size]
+            for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+                vals[:, lo:hi] = self.coef[p[lo]].T @ B[:, lo:hi]
         else:
-            vals = (B.T[:, None, :] @ self.coef[p])[:, 0, :]
+            vals = (B.T[:, None, :] @ self.coef[p])[:, 0, :].T
         if wraps is not None:
-            vals[:, 2:] += wraps[:, None] * self.increment[b]
-        return tuple(vals[:, i].reshape(shape) for i in range(4))  # type: ignore[return-value]
+            vals[2] += (wraps * per_sample(self.increment[:, 0])).ravel()
+            vals[3] += (wraps * per_sample(self.increment[:, 1])).ravel()
+        return tuple(vals[i].reshape(shape) for i in range(4))  # type: ignore[return-value]
 
 
 def _march(
