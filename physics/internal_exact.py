@@ -21,6 +21,7 @@ quasi-periodicity (the angles gain a fixed increment per period).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import pairwise
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -164,8 +165,8 @@ class ExactInternal:
         key = piece_body + 0.5 * (piece_t[:, 0] - t_start[piece_body]) / span[piece_body]
         return cls(
             forms=forms, p_alpha=p_alpha, p_beta=p_beta, t_start=t_start, t_stop=t_stop,
-            piece_body=piece_body, piece_ta=piece_t[:, 0].copy(), piece_tb=piece_t[:, 1].copy(), coef=coef, key=key, first=first, count=count,
-            increment=total,
+            piece_body=piece_body, piece_ta=piece_t[:, 0].copy(), piece_tb=piece_t[:, 1].copy(), coef=coef,
+            key=key, first=first, count=count, increment=total,
         )  # fmt: skip
 
     @property
@@ -217,7 +218,7 @@ class ExactInternal:
         if runs.size < 64:  # few runs of equal pieces (e.g. one body, sorted times): small matmuls
             vals = np.empty((4, p.size))
             edges = [0, *runs.tolist(), p.size]
-            for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+            for lo, hi in pairwise(edges):
                 vals[:, lo:hi] = self.coef[p[lo]].T @ B[:, lo:hi]
         else:
             vals = (B.T[:, None, :] @ self.coef[p])[:, 0, :].T

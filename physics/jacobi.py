@@ -28,10 +28,11 @@ Everything is vectorised over bodies: arrays have shape (N,), point arrays carry
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 from scipy.special import ellipe, ellipj, ellipk, elliprd, elliprf
 
 from .cubic import cubic_roots
@@ -76,92 +77,36 @@ class JacobiForms:
     @classmethod
     def from_constants(
         cls,
-        I: Array,
-        C5sq: Array,
-        B1: Array,
-        B2: Array,
-        sigma1: Array,
-        y0: Array,
-        dy_ds0: Array,
+        I: ArrayLike,
+        C5sq: ArrayLike,
+        B1: ArrayLike,
+        B2: ArrayLike,
+        sigma1: ArrayLike,
+        y0: ArrayLike,
+        dy_ds0: ArrayLike,
     ) -> JacobiForms:
-        """From eq68's constants, y0 = cosh 2 lam0 and dy/ds at t = 0 (= sinh 2 lam0 p_lam0)."""
-        I, C5sq, B1, B2, sigma1, y0, dy_ds0 = np.broadcast_arrays(
-            *(np.atleast_1d(np.asarray(x, dtype=float)) for x in (I, C5sq, B1, B2, sigma1, y0, dy_ds0))
-        )
-        n = C5sq.shape[0]
-        sgn = np.where(C5sq < 0.0, -1.0, 1.0)
-        # P(sgn z) as a cubic in z: a z^3 + b z^2 + c z + d with a = |C5^2|
-        a, b, c, d = np.abs(C5sq), -B1, -B2 * sgn, sigma1
-        a_safe = np.where(a > 0.0, a, 1.0)
-        z0 = sgn * y0
-        dz0 = sgn * dy_ds0
-        roots, real3, pair = cubic_roots(a_safe, b, c, d)
-        roots, real3, pair = _snap_turning_root(a_safe, b, c, d, z0, dz0, roots, real3, pair)
-
-        r_1, r_2, r_3 = roots[:, 0], roots[:, 1], roots[:, 2]
-        form = np.full(n, UNSUPPORTED)
-        bounded = real3 & (z0 <= 0.5 * (r_2 + r_3))
-        escape = real3 & ~bounded
-        form[bounded] = BOUNDED
-        form[escape] = ESCAPE
-        form[~real3] = ONE_ROOT
-        A = np.hypot(r_1 - pair[:, 0], pair[:, 1])
-        with np.errstate(invalid="ignore", divide="ignore"):
-            r1 = r_1
-            D = np.where(bounded, r_2 - r_1, np.where(escape, r_3 - r_1, A))
-            Dt = np.where(bounded | escape, r_3 - r_1, A)
-            m = np.where(real3, (r_2 - r_1) / (r_3 - r_1), (A + pair[:, 0] - r_1) / (2.0 * A))
-            omega = np.where(real3, 0.5 * np.sqrt(a_safe * (r_3 - r_1)), np.sqrt(a_safe * A))
-        # an equilibrium: at rest on a double root
-        dP = (3.0 * a_safe * z0 + 2.0 * b) * z0 + c
-        scale = (3.0 * a_safe * np.abs(z0) + 2.0 * np.abs(b)) * np.abs(z0) + np.abs(c)
-        rest = (dz0 == 0.0) & (np.abs(dP) <= 1e-12 * scale)
-        form[rest] = REST
-        # no Jacobi form: P of degree < 3, or a triple root (m undefined)
-        bad = (a == 0.0) | ~np.isfinite(m) | ~np.isfinite(omega) | (omega <= 0.0)
-        form[bad & ~rest] = UNSUPPORTED
-        m = np.where(np.isfinite(m), np.clip(m, 0.0, 1.0), 0.0)
-        omega = np.where(np.isfinite(omega) & (omega > 0.0), omega, 1.0)
-        r1 = np.where(rest, z0, r1)
-        D = np.where(rest | ~np.isfinite(D), 0.0, D)
-        Dt = np.where(rest | ~np.isfinite(Dt), 0.0, Dt)
-        with np.errstate(divide="ignore"):
-            K = np.where(m < 1.0, ellipk(m), np.inf)
-        Ec = ellipe(m)
-
-        u0 = _initial_phase(form, r1, D, m, z0, dz0 / omega)
-        fo = cls(
-            I=I, sgn=sgn, form=form, r1=r1, D=D, Dt=Dt, m=m, K=K, omega=omega, u0=u0, G0=np.zeros(n),
-            u_lo=np.full(n, -np.inf), u_hi=np.full(n, np.inf),
-            collapse_lo=np.zeros(n, bool), collapse_hi=np.zeros(n, bool), periodic=np.zeros(n, bool),
-            cubic=np.stack([a, b, c], axis=1), Ec=Ec,
-        )  # fmt: skip
-        idx = np.arange(n)
-        G0 = np.where(form == UNSUPPORTED, 0.0, fo._G(idx, u0))
-        lo, hi, c_lo, c_hi = fo._reachable()
-        periodic = (form == BOUNDED) & (m < 1.0) & ~c_lo & ~c_hi
-        return cls(
-            I=I, sgn=sgn, form=form, r1=r1, D=D, Dt=Dt, m=m, K=K, omega=omega, u0=u0, G0=G0,
-            u_lo=lo, u_hi=hi, collapse_lo=c_lo, collapse_hi=c_hi, periodic=periodic, cubic=fo.cubic, Ec=Ec,
-        )  # fmt: skip
+        """From eq68's constants, y0 = cosh 2 lam0 and dy/ds at t = 0 (= sinh 2 lam0 p_lam0),
+        floats or arrays (N,). Each body's roots, form and phases are a few dozen scalar
+        operations (:func:`_body`); G0 = int z du at u0 is one vectorised evaluation."""
+        args = (I, C5sq, B1, B2, sigma1, y0, dy_ds0)
+        if all(isinstance(x, float | int) for x in args):
+            rows = [_body(*(float(x) for x in args))]  # type: ignore[arg-type]
+        else:
+            cols = np.broadcast_arrays(*(np.atleast_1d(np.asarray(x, dtype=float)) for x in args))
+            rows = [_body(*vals) for vals in zip(*(col.tolist() for col in cols), strict=True)]
+        cols_t = np.array(rows, dtype=float).T.copy()  # (19, N): the fields of _body, in its order
+        f = dict(zip(_BODY_FIELDS, cols_t, strict=True))
+        form = f.pop("form").astype(np.int_)
+        flags = {k: f.pop(k).astype(bool) for k in ("collapse_lo", "collapse_hi", "periodic")}
+        cubic = cols_t[15:18].T
+        del f["a"], f["b"], f["c"]
+        G0 = _values(form, f["r1"], f["D"], f["Dt"], f["m"], f["K"], f["Ec"], f["u0"])[2]
+        return cls(form=form, G0=np.where(form == UNSUPPORTED, 0.0, G0), cubic=cubic, **flags, **f)  # type: ignore[arg-type]
 
     # -- the closed forms ---------------------------------------------------------------
     def z(self, b: IntArray, u: Array) -> tuple[Array, Array, Array]:
         """(z, dz/du, int z du) at phases u of bodies b (the antiderivative up to a constant)."""
-        b = np.asarray(b)
-        u = np.asarray(u, dtype=float)
-        form = self.form[b]
-        present = np.unique(form)
-        if present.size == 1:
-            return _form_values(int(present[0]), self.r1[b], self.D[b], self.Dt[b], self.m[b], self.K[b], self.Ec[b], u)
-        z, dz, G = np.empty(u.shape), np.empty(u.shape), np.empty(u.shape)
-        for f in present:
-            sel = form == f
-            bs = b[sel]
-            z[sel], dz[sel], G[sel] = _form_values(
-                int(f), self.r1[bs], self.D[bs], self.Dt[bs], self.m[bs], self.K[bs], self.Ec[bs], u[sel]
-            )
-        return z, dz, G
+        return _values(self.form[b], self.r1[b], self.D[b], self.Dt[b], self.m[b], self.K[b], self.Ec[b], u)
 
     def curvature(self, b: IntArray, z: Array, dz: Array) -> tuple[Array, Array]:
         """(d^2 z/du^2, d^3 z/du^3) from the equation of motion: d^2 z/ds^2 = P'(z) / 2."""
@@ -190,43 +135,6 @@ class JacobiForms:
         return np.where(self.periodic, self.t_of_u(b, u1), np.inf)
 
     # -- where the motion may go --------------------------------------------------------
-    def _reachable(self) -> tuple[Array, Array, NDArray[np.bool_], NDArray[np.bool_]]:
-        """Phase bounds (u_lo, u_hi) around u0 and whether each is a collapse (y = 1)."""
-        form, r1, D, m, K, u0, sgn = self.form, self.r1, self.D, self.m, self.K, self.u0, self.sgn
-        n = form.size
-        Kf = np.where(np.isfinite(K), K, 0.0)
-        cands = np.full((n, 6), np.nan)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            # bounded: sn^2 u* = (sgn - r1) / D
-            w = (sgn - r1) / D
-            okb = (form == BOUNDED) & (w >= 0.0) & (w <= 1.0)
-            if okb.any():
-                ub = ellipkinc(np.arcsin(np.sqrt(np.clip(w, 0.0, 1.0))), m)
-                for j, val in enumerate((ub, -ub, 2 * Kf - ub, 2 * Kf + ub, -2 * Kf + ub, 4 * Kf - ub)):
-                    cands[:, j] = np.where(okb & (np.isfinite(K) | (j < 2)), val, cands[:, j])
-            # escape: sn^2 u* = D / (sgn - r1)
-            w = D / (sgn - r1)
-            oke = (form == ESCAPE) & (sgn - r1 > 0.0) & (w <= 1.0)
-            if oke.any():
-                ue = ellipkinc(np.arcsin(np.sqrt(np.clip(w, 0.0, 1.0))), m)
-                cands[:, 0] = np.where(oke, ue, cands[:, 0])
-                cands[:, 1] = np.where(oke & np.isfinite(K), 2 * Kf - ue, cands[:, 1])
-            # one root: cn u* = (A - d) / (A + d), d = sgn - r1
-            dd = sgn - r1
-            oko = (form == ONE_ROOT) & (dd > 0.0)
-            if oko.any():
-                uo = ellipkinc(np.arctan2(2.0 * np.sqrt(np.abs(D * dd)), D - dd), m)
-                cands[:, 0] = np.where(oko, uo, cands[:, 0])
-                cands[:, 1] = np.where(oko, -uo, cands[:, 1])
-        dom_lo = np.where(form == ESCAPE, 0.0, np.where(form == ONE_ROOT, -2.0 * K, -np.inf))
-        dom_hi = np.where((form == ESCAPE) | (form == ONE_ROOT), 2.0 * K, np.inf)
-        below = np.where(cands < u0[:, None], cands, -np.inf).max(axis=1, initial=-np.inf)
-        above = np.where(cands > u0[:, None], cands, np.inf).min(axis=1, initial=np.inf)
-        c_lo, c_hi = below > dom_lo, above < dom_hi
-        lo, hi = np.maximum(below, dom_lo), np.minimum(above, dom_hi)
-        rest = form == REST
-        return np.where(rest, -np.inf, lo), np.where(rest, np.inf, hi), c_lo & ~rest, c_hi & ~rest
-
     def time_bounds(self) -> tuple[Array, Array]:
         """(t_lo, t_hi): the collapse times before and after t = 0 (or -/+ inf)."""
         if not np.any(self.collapse_lo | self.collapse_hi):
@@ -273,22 +181,6 @@ class JacobiForms:
         return u
 
 
-def ellipkinc(phi: Array, m: Array) -> Array:
-    """F(phi | m) through Carlson's R_F, for any real phi (F(phi + k pi) = F(phi) + 2 k K).
-
-    scipy.special.ellipkinc / ellipeinc return wrong values at isolated points (e.g.
-    phi = 0.6298331994776907, m = 0.29576192280816754 gives 0.8557 instead of 0.6418);
-    the symmetric integrals do not. (E(am u) is formed in _form_values from sn, cn, dn.)"""
-    phi, m = np.broadcast_arrays(np.asarray(phi, dtype=float), np.asarray(m, dtype=float))
-    k = np.where(m < 1.0, np.round(phi / np.pi), 0.0)
-    r = phi - k * np.pi
-    s, c = np.sin(r), np.cos(r)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        inc = s * elliprf(c * c, 1.0 - m * s * s, 1.0)
-        full = np.where(k != 0.0, 2.0 * k * elliprf(0.0, 1.0 - m, 1.0), 0.0)
-    return inc + full
-
-
 def _form_values(
     form: int, r1: Array, D: Array, Dt: Array, m: Array, K: Array, Ec: Array, u: Array
 ) -> tuple[Array, Array, Array]:
@@ -312,70 +204,158 @@ def _form_values(
         return r1 + D * (1.0 - cn) / opc, 2.0 * D * sn * dn / opc**2, r1 * u + D * (2.0 * umE - u + 2.0 * sn * dn / opc)
 
 
-def _snap_turning_root(
-    a: Array, b: Array, c: Array, d: Array, z0: Array, dz0: Array, roots: Array, real3: NDArray[np.bool_], pair: Array
-) -> tuple[Array, NDArray[np.bool_], Array]:
-    """A start with p_lambda = 0 sits exactly on a root: put that root at z0 and take the
-    other two from the deflated quadratic, so the turning point is exact."""
-    snap = dz0 == 0.0
-    if not snap.any():
-        return roots, real3, pair
-    roots, real3, pair = roots.copy(), real3.copy(), pair.copy()
+def _values(
+    form: NDArray[np.int_], r1: Array, D: Array, Dt: Array, m: Array, K: Array, Ec: Array, u: Array
+) -> tuple[Array, Array, Array]:
+    """(z, dz/du, int z du) of bodies of any forms (arrays of one shape), one
+    :func:`_form_values` call per form present."""
+    u = np.asarray(u, dtype=float)
+    f0 = int(form.flat[0]) if form.size else REST
+    if form.size == 0 or bool(np.all(form == f0)):
+        return _form_values(f0, r1, D, Dt, m, K, Ec, u)
+    z, dz, G = np.empty(u.shape), np.empty(u.shape), np.empty(u.shape)
+    for f in np.unique(form):
+        sel = form == f
+        z[sel], dz[sel], G[sel] = _form_values(int(f), r1[sel], D[sel], Dt[sel], m[sel], K[sel], Ec[sel], u[sel])
+    return z, dz, G
+
+
+# -- one body's constants (scalar: a few dozen float operations each) ------------------------
+
+#: what :func:`_body` returns, in order (the flags and the form as floats)
+_BODY_FIELDS = (
+    "I", "sgn", "form", "r1", "D", "Dt", "m", "K", "omega", "u0", "u_lo", "u_hi",
+    "collapse_lo", "collapse_hi", "periodic", "a", "b", "c", "Ec",
+)  # fmt: skip
+
+
+def _body(I: float, C5sq: float, B1: float, B2: float, sigma1: float, y0: float, dy_ds0: float) -> tuple[float, ...]:
+    """One body's Jacobi form (see the module docstring), as the fields of _BODY_FIELDS."""
+    sgn = -1.0 if C5sq < 0.0 else 1.0
+    # P(sgn z) as a cubic in z: a z^3 + b z^2 + c z + d with a = |C5^2|
+    a, b, c, d = abs(C5sq), -B1, -B2 * sgn, sigma1
+    a_s = a if a > 0.0 else 1.0
+    z0, dz0 = sgn * y0, sgn * dy_ds0
+    if dz0 == 0.0:  # the start is a turning point: that root is exactly z0
+        (r_1, r_2, r_3), real3, (re, im) = _turning_roots(a_s, b, c, z0)
+    else:
+        (r_1, r_2, r_3), real3, (re, im) = cubic_roots(a_s, b, c, d)
+    if real3:
+        form = BOUNDED if z0 <= 0.5 * (r_2 + r_3) else ESCAPE
+        D = r_2 - r_1 if form == BOUNDED else r_3 - r_1
+        Dt = r_3 - r_1
+        m = (r_2 - r_1) / Dt if Dt > 0.0 else math.nan
+        omega = 0.5 * math.sqrt(a_s * Dt)
+    else:
+        form = ONE_ROOT
+        D = Dt = math.hypot(r_1 - re, im)
+        m = (D + re - r_1) / (2.0 * D) if D > 0.0 else math.nan
+        omega = math.sqrt(a_s * D)
+    r1 = r_1
+    # an equilibrium: at rest on a double root
+    dP = (3.0 * a_s * z0 + 2.0 * b) * z0 + c
+    scale = (3.0 * a_s * abs(z0) + 2.0 * abs(b)) * abs(z0) + abs(c)
+    if dz0 == 0.0 and abs(dP) <= 1e-12 * scale:
+        form, r1, D, Dt = REST, z0, 0.0, 0.0
+    elif a == 0.0 or not math.isfinite(m) or not (math.isfinite(omega) and omega > 0.0):
+        form = UNSUPPORTED  # P of degree < 3, or a triple root (m undefined)
+    m = min(1.0, max(0.0, m)) if math.isfinite(m) else 0.0
+    omega = omega if math.isfinite(omega) and omega > 0.0 else 1.0
+    D = D if math.isfinite(D) else 0.0
+    Dt = Dt if math.isfinite(Dt) else 0.0
+    K = float(ellipk(m)) if m < 1.0 else math.inf
+    u0 = _phase_of(form, r1, D, m, z0, dz0 / omega)
+    u_lo, u_hi, c_lo, c_hi = _reachable(form, r1, D, m, K, u0, sgn)
+    periodic = form == BOUNDED and m < 1.0 and not c_lo and not c_hi
+    return (
+        I, sgn, form, r1, D, Dt, m, K, omega, u0, u_lo, u_hi, c_lo, c_hi, periodic, a, b, c, float(ellipe(m)),
+    )  # fmt: skip
+
+
+def ellipkinc(phi: float, m: float) -> float:
+    """F(phi | m) through Carlson's R_F, for any real phi (F(phi + k pi) = F(phi) + 2 k K).
+
+    scipy.special.ellipkinc / ellipeinc return wrong values at isolated points (e.g.
+    phi = 0.6298331994776907, m = 0.29576192280816754 gives 0.8557 instead of 0.6418);
+    the symmetric integrals do not. (E(am u) is formed in _form_values from sn, cn, dn.)"""
+    k = round(phi / math.pi) if m < 1.0 else 0
+    r = phi - k * math.pi
+    s, c = math.sin(r), math.cos(r)
+    inc = s * float(elliprf(c * c, 1.0 - m * s * s, 1.0))
+    return inc + (2.0 * k * float(elliprf(0.0, 1.0 - m, 1.0)) if k else 0.0)
+
+
+def _turning_roots(
+    a: float, b: float, c: float, z0: float
+) -> tuple[tuple[float, float, float], bool, tuple[float, float]]:
+    """Roots as cubic_roots returns them when z0 is one (a start with p_lambda = 0): z0
+    exactly and the other two from the deflated quadratic, so that the turning point is exact."""
     q1 = b + a * z0
     q0 = c + q1 * z0
     disc = q1 * q1 - 4.0 * a * q0
-    for i in np.flatnonzero(snap):
-        if disc[i] >= 0.0:
-            sq = np.sqrt(disc[i])
-            qq = -0.5 * (q1[i] + np.copysign(sq, q1[i]))
-            r_a = qq / a[i]
-            r_b = q0[i] / qq if qq != 0.0 else r_a
-            roots[i] = np.sort([z0[i], r_a, r_b])
-            real3[i] = True
-            pair[i] = np.nan
-        else:
-            roots[i] = [z0[i], np.nan, np.nan]
-            real3[i] = False
-            pair[i] = [-q1[i] / (2.0 * a[i]), np.sqrt(-disc[i]) / (2.0 * a[i])]
-    return roots, real3, pair
+    if disc < 0.0:
+        return (z0, math.nan, math.nan), False, (-q1 / (2.0 * a), math.sqrt(-disc) / (2.0 * a))
+    qq = -0.5 * (q1 + math.copysign(math.sqrt(disc), q1))
+    r_a = qq / a
+    r_b = q0 / qq if qq != 0.0 else r_a
+    r = sorted((z0, r_a, r_b))
+    return (r[0], r[1], r[2]), True, (math.nan, math.nan)
 
 
-def _initial_phase(form: NDArray[np.int_], r1: Array, D: Array, m: Array, z0: Array, dz0: Array) -> Array:
-    """Phase u0 of each body (see :func:`_phase_of`), computed per present form."""
-    u0 = np.zeros(form.shape)
-    for f in np.unique(form):
-        sel = form == f
-        if f in (BOUNDED, ESCAPE, ONE_ROOT):
-            u0[sel] = _phase_of(int(f), r1[sel], D[sel], m[sel], z0[sel], dz0[sel])
-    return np.where(np.isfinite(u0), u0, 0.0)
-
-
-def _phase_of(form: int, r1: Array, D: Array, m: Array, z0: Array, dz0: Array) -> Array:
-    """Phase u0 of the state (z0, dz/du = dz0) in its Jacobi form. The small one of sn, cn
-    is taken from the velocity, so that starts near a turning point are accurate."""
-    with np.errstate(invalid="ignore", divide="ignore"):
-        sgn_v = np.sign(dz0)
-        if form == BOUNDED:  # sn^2 = (z0 - r1) / D, dz/du = 2 D sn cn dn; u0 in [0, 2K]
-            s2 = np.clip((z0 - r1) / D, 0.0, 1.0)
-            sn, cn = np.sqrt(s2), np.sqrt(1.0 - s2)
-            dn = np.sqrt(1.0 - m * s2)
-            sn_v = np.abs(dz0) / (2.0 * D * cn * dn)
-            cn_v = np.abs(dz0) / (2.0 * D * sn * dn)
-            sn_b = np.where((s2 < 0.5) & (dz0 != 0.0) & np.isfinite(sn_v), np.minimum(sn_v, 1.0), sn)
-            cn_b = np.where((s2 >= 0.5) & (dz0 != 0.0) & np.isfinite(cn_v), np.minimum(cn_v, 1.0), cn)
-            return ellipkinc(np.arctan2(sn_b, np.where(sgn_v < 0, -cn_b, cn_b)), m)
-        if form == ESCAPE:  # sn^2 = D / (z0 - r1), dz/du = -2 D cn dn / sn^3; u0 in (0, 2K)
-            s2 = np.clip(D / (z0 - r1), 0.0, 1.0)
-            sn, cn = np.sqrt(s2), np.sqrt(1.0 - s2)
-            dn = np.sqrt(1.0 - m * s2)
-            cn_v = np.abs(dz0) * sn**3 / (2.0 * D * dn)
-            cn_e = np.where((1.0 - s2 < 0.5) & (dz0 != 0.0) & np.isfinite(cn_v), np.minimum(cn_v, 1.0), cn)
-            return ellipkinc(np.arctan2(sn, np.where(sgn_v > 0, -cn_e, cn_e)), m)
-        # one root: cn = (A - d) / (A + d), dz/du = 2 A sn dn / (1 + cn)^2; u0 in (-2K, 2K)
-        dd = np.maximum(z0 - r1, 0.0)
+def _phase_of(form: int, r1: float, D: float, m: float, z0: float, dz0: float) -> float:
+    """Phase u0 of the state (z0, dz/du = dz0) in its Jacobi form (0 for the others). The
+    small one of sn, cn is taken from the velocity, so that starts near a turning point
+    are accurate."""
+    if form not in (BOUNDED, ESCAPE, ONE_ROOT) or not D > 0.0:
+        return 0.0
+    v = abs(dz0)
+    if form == BOUNDED:  # sn^2 = (z0 - r1) / D, dz/du = 2 D sn cn dn; u0 in [0, 2K]
+        s2 = min(1.0, max(0.0, (z0 - r1) / D))
+        sn, cn, dn = math.sqrt(s2), math.sqrt(1.0 - s2), math.sqrt(1.0 - m * s2)
+        if v > 0.0 and s2 < 0.5 and cn * dn > 0.0:
+            sn = min(v / (2.0 * D * cn * dn), 1.0)
+        elif v > 0.0 and s2 >= 0.5 and sn * dn > 0.0:
+            cn = min(v / (2.0 * D * sn * dn), 1.0)
+        u0 = ellipkinc(math.atan2(sn, -cn if dz0 < 0.0 else cn), m)
+    elif form == ESCAPE:  # sn^2 = D / (z0 - r1), dz/du = -2 D cn dn / sn^3; u0 in (0, 2K)
+        s2 = min(1.0, max(0.0, D / (z0 - r1))) if z0 > r1 else 1.0
+        sn, cn, dn = math.sqrt(s2), math.sqrt(1.0 - s2), math.sqrt(1.0 - m * s2)
+        if v > 0.0 and 1.0 - s2 < 0.5 and dn > 0.0:
+            cn = min(v * sn**3 / (2.0 * D * dn), 1.0)
+        u0 = ellipkinc(math.atan2(sn, -cn if dz0 > 0.0 else cn), m)
+    else:  # one root: cn = (A - d) / (A + d), dz/du = 2 A sn dn / (1 + cn)^2; u0 in (-2K, 2K)
+        dd = max(z0 - r1, 0.0)
         cn = (D - dd) / (D + dd)
-        sn = 2.0 * np.sqrt(D * dd) / (D + dd)
-        dn = np.sqrt(1.0 - m * sn * sn)
-        sn_v = np.abs(dz0) * (1.0 + cn) ** 2 / (2.0 * D * dn)
-        sn_o = np.where((sn < 0.7) & (cn > 0) & (dz0 != 0.0) & np.isfinite(sn_v), np.minimum(sn_v, 1.0), sn)
-        return np.where(sgn_v < 0, -1.0, 1.0) * ellipkinc(np.arctan2(sn_o, cn), m)
+        sn = 2.0 * math.sqrt(D * dd) / (D + dd)
+        dn = math.sqrt(max(1.0 - m * sn * sn, 0.0))
+        if v > 0.0 and sn < 0.7 and cn > 0.0 and dn > 0.0:
+            sn = min(v * (1.0 + cn) ** 2 / (2.0 * D * dn), 1.0)
+        u0 = (-1.0 if dz0 < 0.0 else 1.0) * ellipkinc(math.atan2(sn, cn), m)
+    return u0 if math.isfinite(u0) else 0.0
+
+
+def _reachable(
+    form: int, r1: float, D: float, m: float, K: float, u0: float, sgn: float
+) -> tuple[float, float, bool, bool]:
+    """Phase bounds (u_lo, u_hi) around u0 and whether each is a collapse (y = 1)."""
+    if form == REST:
+        return -math.inf, math.inf, False, False
+    Kf = K if math.isfinite(K) else 0.0
+    cands: list[float] = []
+    dd = sgn - r1
+    if form == BOUNDED and D > 0.0 and 0.0 <= dd / D <= 1.0:  # sn^2 u* = (sgn - r1) / D
+        ub = ellipkinc(math.asin(math.sqrt(dd / D)), m)
+        cands += [ub, -ub]
+        if math.isfinite(K):
+            cands += [2 * Kf - ub, 2 * Kf + ub, -2 * Kf + ub, 4 * Kf - ub]
+    elif form == ESCAPE and dd > 0.0 and D / dd <= 1.0:  # sn^2 u* = D / (sgn - r1)
+        ue = ellipkinc(math.asin(math.sqrt(max(D / dd, 0.0))), m)
+        cands += [ue, 2 * Kf - ue] if math.isfinite(K) else [ue]
+    elif form == ONE_ROOT and dd > 0.0:  # cn u* = (A - d) / (A + d), d = sgn - r1
+        uo = ellipkinc(math.atan2(2.0 * math.sqrt(abs(D * dd)), D - dd), m)
+        cands += [uo, -uo]
+    dom_lo = 0.0 if form == ESCAPE else (-2.0 * K if form == ONE_ROOT else -math.inf)
+    dom_hi = 2.0 * K if form in (ESCAPE, ONE_ROOT) else math.inf
+    below = max((x for x in cands if x < u0), default=-math.inf)
+    above = min((x for x in cands if x > u0), default=math.inf)
+    return max(below, dom_lo), min(above, dom_hi), below > dom_lo, above < dom_hi

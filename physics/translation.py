@@ -252,10 +252,16 @@ class TranslationalMotion:
             # cos are +cos, -sin and -cos, +sin of theta (the constants pi/2 cancel below)
             th0 = np.asarray(self.theta0)
             s0, c0 = np.sin(th0), np.cos(th0)
-            fs = s.coef * (th - th0 - 2.0 * (np.arctan2(s.rho * cos_th, 1.0 - s.rho * sin_th)
-                                             - np.arctan2(s.rho * c0, 1.0 - s.rho * s0)))
-            fn = n.coef * (th - th0 - 2.0 * (np.arctan2(-n.rho * cos_th, 1.0 + n.rho * sin_th)
-                                             - np.arctan2(-n.rho * c0, 1.0 + n.rho * s0)))
+            fs = s.coef * (
+                th
+                - th0
+                - 2.0 * (np.arctan2(s.rho * cos_th, 1.0 - s.rho * sin_th) - np.arctan2(s.rho * c0, 1.0 - s.rho * s0))
+            )
+            fn = n.coef * (
+                th
+                - th0
+                - 2.0 * (np.arctan2(-n.rho * cos_th, 1.0 + n.rho * sin_th) - np.arctan2(-n.rho * c0, 1.0 + n.rho * s0))
+            )
         else:
             th0 = np.asarray(self.theta0)
             fs = s.F(th) - s.F(th0)

@@ -22,6 +22,7 @@ from scipy.optimize import minimize_scalar
 
 import physics as ph
 from physics.internal import InternalMotion, P_roots, t_of_y
+from physics.cubic import cubic_roots
 from physics.internal_exact import ExactInternal
 from physics.jacobi import BOUNDED, ESCAPE, ONE_ROOT, REST, UNSUPPORTED, JacobiForms
 
@@ -186,6 +187,36 @@ def test_exact_matches_numerical_random_constants(sigma, lam, p_lam, p_a, p_b) -
     hi = min(6.0, 0.99 * t_hi[0]) if math.isfinite(t_hi[0]) else 6.0
     t = np.linspace(lo, hi, 300)
     assert compare(params, lam, p_lam, p_a, p_b, t) < TOL
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.floats(0.1, 5.0),
+    st.floats(-5.0, 5.0),
+    st.floats(0.1, 4.0),
+    st.floats(0.1, 4.0),
+    st.booleans(),
+)
+def test_cubic_roots_against_the_companion_matrix(a: float, r: float, g1: float, g2: float, complex_pair: bool) -> None:
+    """cubic_roots (trigonometric form / Cardano, polished) against numpy.roots (eigenvalues
+    of the companion matrix), for roots at least 0.1 apart: both are backward stable, so
+    they agree to ~1e-13 of the root scale; 1e-10 leaves a wide margin."""
+    if complex_pair:  # r and r + g1 +/- i g2
+        re, im = r + g1, g2
+        coef = np.array([a, -a * (r + 2 * re), a * (2 * r * re + re * re + im * im), -a * r * (re * re + im * im)])
+    else:  # r < r + g1 < r + g1 + g2
+        rts = np.array([r, r + g1, r + g1 + g2])
+        coef = a * np.poly(rts)
+    roots, real3, pair = cubic_roots(*coef)
+    ref = np.roots(coef)
+    scale = max(1.0, float(np.max(np.abs(ref))))
+    assert real3 is not complex_pair
+    if real3:
+        assert np.allclose(roots, np.sort(ref.real), rtol=0.0, atol=1e-10 * scale)
+    else:
+        real_ref = ref[np.argmin(np.abs(ref.imag))].real
+        assert abs(roots[0] - real_ref) <= 1e-10 * scale
+        assert abs(pair[0] - re) <= 1e-10 * scale and abs(pair[1] - im) <= 1e-10 * scale
 
 
 def test_simulate_reports_method_and_methods_agree() -> None:
