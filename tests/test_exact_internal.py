@@ -21,8 +21,8 @@ from hypothesis import strategies as st
 from scipy.optimize import minimize_scalar
 
 import physics as ph
-from physics.internal import InternalMotion, P_roots, t_of_y
 from physics.cubic import cubic_roots
+from physics.internal import InternalMotion, P_roots, t_of_y
 from physics.internal_exact import ExactInternal
 from physics.jacobi import BOUNDED, ESCAPE, ONE_ROOT, REST, UNSUPPORTED, JacobiForms
 
