@@ -21,7 +21,9 @@ quasi-periodicity (the angles gain a fixed increment per period).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from itertools import pairwise
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -59,7 +61,7 @@ class ExactInternal:
     piece_body: NDArray[np.intp]  # (P,)
     piece_ta: Array  # (P,) start time of each piece
     piece_tb: Array  # (P,) its end time
-    coef: Array  # (P, DEGREE + 2, 4): lambda, p_lambda, alpha_int, beta
+    coef: Array  # (P, 4, DEGREE + 2): lambda, p_lambda, alpha_int, beta
     key: Array  # (P,) sorted search key body + fraction of the window
     first: NDArray[np.intp]  # (N,) first piece of each body
     count: NDArray[np.intp]  # (N,) number of pieces of each body
@@ -80,93 +82,90 @@ class ExactInternal:
         n = forms.form.size
         if np.any(forms.form == UNSUPPORTED):
             raise ValueError("the internal motion has no Jacobi form (C5^2 = 0 or a triple root of P)")
-        p_alpha = np.broadcast_to(np.asarray(p_alpha, dtype=float), (n,)).copy()
-        p_beta = np.broadcast_to(np.asarray(p_beta, dtype=float), (n,)).copy()
-        t_min = np.minimum(np.broadcast_to(np.asarray(t_min, dtype=float), (n,)), 0.0)
-        t_max = np.maximum(np.broadcast_to(np.asarray(t_max, dtype=float), (n,)), 0.0)
+        p_alpha, p_beta = _per_body(p_alpha, n), _per_body(p_beta, n)
+        t_min = np.minimum(_per_body(t_min, n), 0.0)
+        t_max = np.maximum(_per_body(t_max, n), 0.0)
         if np.any(forms.collapse_lo | forms.collapse_hi):
             t_lo, t_hi = forms.time_bounds()
             if np.any(t_min <= t_lo) or np.any(t_max >= t_hi):
                 raise ValueError("the time window reaches a collapse of the body into lambda = 0")
         per = forms.periodic
-        period = forms.period_t if per.any() else np.full(n, np.inf)
-        step = np.minimum(MAX_PHASE_STEP, np.where(np.isfinite(forms.K), 2.0 * forms.K / 8.0, MAX_PHASE_STEP))
-        pb_l, pua_l, pub_l = [], [], []
-        # periodic bodies: equal phase steps over one period from u0
-        if per.any():
+        any_per = bool(per.any())
+        period = forms.period_t if any_per else np.full(n, np.inf)
+        step = np.minimum(MAX_PHASE_STEP, np.where(np.isfinite(forms.K), 0.25 * forms.K, MAX_PHASE_STEP))
+        # pieces: (body, u_a, u_b) with the exact (y, dy/ds, t) at both ends
+        parts: list[_Ends] = []
+        if any_per:  # periodic bodies: equal phase steps over one period from u0
             ip = np.flatnonzero(per)
             cnt = np.ceil(2.0 * forms.K[ip] / step[ip] - 1e-9).astype(np.intp)
             bb = np.repeat(ip, cnt)
             j = np.arange(bb.size) - np.repeat(np.cumsum(cnt) - cnt, cnt)
-            h = (2.0 * forms.K[ip] / cnt)[np.searchsorted(ip, bb)]
-            pb_l.append(bb)
-            pua_l.append(forms.u0[bb] + h * j)
-            pub_l.append(forms.u0[bb] + h * (j + 1))
-        # the others: march from u0 until the window's end is passed
-        for direction, t_end, sing in ((1.0, t_max, forms.u_hi), (-1.0, t_min, forms.u_lo)):
-            todo = np.flatnonzero(~per & (t_end != 0.0))
-            br_b, br_a, br_z = _march(forms, todo, direction, t_end, sing, step)
-            pb_l.append(br_b)
-            lo_u, hi_u = (br_a, br_z) if direction > 0 else (br_z, br_a)
-            pua_l.append(lo_u)
-            pub_l.append(hi_u)
-        pb, pua, pub = np.concatenate(pb_l), np.concatenate(pua_l), np.concatenate(pub_l)
-        done_b, done_t, done_c, done_u = [], [], [], []
-        parent = np.full(pb.size, np.inf)  # tail ratio of the piece each one was split from
+            h = np.repeat(2.0 * forms.K[ip] / cnt, cnt)
+            ua, ub = forms.u0[bb] + h * j, forms.u0[bb] + h * (j + 1)
+            y, dy, t = forms.state(np.concatenate([bb, bb]), np.concatenate([ua, ub]))
+            k = bb.size
+            parts.append(_Ends(bb, ua, ub, y[:k], y[k:], dy[:k], dy[k:], t[:k], t[k:]))
+        # the others: march from u0 until the window's end is passed (forward at least one
+        # piece, so that a window [0, 0] has one too)
+        forward = ~per & ((t_max != 0.0) | (t_min == 0.0))
+        for direction, t_end, sing, todo_mask in (
+            (1.0, t_max, forms.u_hi, forward),
+            (-1.0, t_min, forms.u_lo, ~per & (t_min != 0.0)),
+        ):
+            todo = np.flatnonzero(todo_mask)
+            if todo.size:
+                parts.append(_march(forms, todo, direction, t_end, sing, step))
+        e = parts[0] if len(parts) == 1 else _Ends(*(np.concatenate(col) for col in zip(*parts, strict=True)))
+        # Chebyshev series on each piece; halve the pieces whose tails are too large
+        done: list[tuple[_Ends, Array]] = []
+        parent = np.full(e.b.size, np.inf)  # tail ratio of the piece each one was split from
         for _ in range(60):
-            y_e, dy_e, t_e = forms.state(np.concatenate([pb, pb]), np.concatenate([pua, pub]))
-            k = pb.size
-            t_pa, t_pb = t_e[:k], t_e[k:]
-            ends = (y_e[:k], y_e[k:], dy_e[:k], dy_e[k:])
-            coef, ratio = _pieces(forms, p_alpha, p_beta, pb, pua, pub, t_pa, t_pb, *ends)
+            coef, ratio = _pieces(forms, p_alpha, p_beta, e)
             # accept a piece that meets TAIL, or that is nearly resolved and whose halving no
             # longer helps (the tail is then the rounding noise of the node values, e.g. next
             # to a collapse where y - 1 loses digits)
             ok = (ratio <= TAIL) | ((ratio <= NOISE) & (ratio >= 0.25 * parent))
-            done_b.append(pb[ok])
-            done_t.append(np.stack([t_pa[ok], t_pb[ok]], axis=1))
-            done_c.append(coef[ok])
-            done_u.append(pua[ok])
-            bad = ~ok
-            if not bad.any():
+            if ok.all():
+                done.append((e, coef))
                 break
+            done.append((e.take(ok), coef[:, ok]))
+            bad = ~ok
             if 2 * int(bad.sum()) > MAX_PIECES:
                 raise RuntimeError("the internal motion could not be tabulated to the tail tolerance")
-            mid = 0.5 * (pua[bad] + pub[bad])
             parent = np.concatenate([ratio[bad], ratio[bad]])
-            pb = np.concatenate([pb[bad], pb[bad]])
-            pua, pub = np.concatenate([pua[bad], mid]), np.concatenate([mid, pub[bad]])
+            e = _halve(forms, e.take(bad))
         else:
             raise RuntimeError("the internal motion could not be tabulated to the tail tolerance")
-        piece_body = np.concatenate(done_b)
-        piece_t = np.concatenate(done_t)
-        coef = np.concatenate(done_c)
-        order = np.lexsort((np.concatenate(done_u), piece_body))
-        piece_body, piece_t, coef = piece_body[order], piece_t[order], coef[order]
-        count = np.bincount(piece_body, minlength=n).astype(np.intp)
-        first = (np.cumsum(count) - count).astype(np.intp)
-        # angle offsets: cumulative sums along each body, zero at t = 0 (u0 is a break point)
-        inc = coef[:, :, 2:].sum(axis=1)  # the antiderivative at x = +1: the piece's increment
-        cum = np.cumsum(inc, axis=0) - inc
-        cum -= cum[first][piece_body]
-        last = first + count - 1
-        at_zero = np.flatnonzero(piece_t[:, 0] == 0.0)
-        zero_piece = np.full(n, -1, dtype=np.intp)
-        zero_piece[piece_body[at_zero[::-1]]] = at_zero[::-1]
-        cum_zero = np.where((zero_piece >= 0)[:, None], cum[np.maximum(zero_piece, 0)], (cum + inc)[last])
-        total = (cum + inc)[last]
-        cum -= cum_zero[piece_body]
-        coef = coef.copy()
-        coef[:, 0, 2:] += cum
-        total = np.where(per[:, None], total, 0.0)
+        if len(done) == 1:
+            e, coef = done[0]
+        else:
+            e = _Ends(*(np.concatenate(col) for col in zip(*(d[0] for d in done), strict=True)))
+            coef = np.concatenate([d[1] for d in done], axis=1)
+        # order the pieces by body, then time
         t_start = np.where(per, 0.0, t_min)
         t_stop = np.where(per, period, t_max)
         span = np.maximum(t_stop - t_start, 1e-300)
-        key = piece_body + 0.5 * (piece_t[:, 0] - t_start[piece_body]) / span[piece_body]
+        key = e.b + 0.5 * (e.ta - t_start[e.b]) / span[e.b]
+        order = np.argsort(key, kind="stable")
+        body, key, ta, tb = e.b[order], key[order], e.ta[order], e.tb[order]
+        coef = coef[:, order]  # (4, P, DEGREE + 2)
+        count = np.bincount(body, minlength=n)
+        first = np.cumsum(count) - count
+        # angle offsets: each piece starts at the angle gained since t = 0 (a break point)
+        inc = coef[2:].sum(axis=2)  # (2, P): the antiderivative at x = +1, the piece's gain
+        cum = np.cumsum(inc, axis=1) - inc
+        before_zero = tb <= 0.0
+        for i in range(2):
+            at_zero = np.bincount(body, weights=np.where(before_zero, inc[i], 0.0), minlength=n)
+            coef[2 + i, :, 0] += cum[i] - cum[i][first][body] - at_zero[body]
+        increment = np.zeros((n, 2))
+        if any_per:
+            for i in range(2):
+                increment[:, i] = np.where(per, np.bincount(body, weights=inc[i], minlength=n), 0.0)
         return cls(
             forms=forms, p_alpha=p_alpha, p_beta=p_beta, t_start=t_start, t_stop=t_stop,
-            piece_body=piece_body, piece_ta=piece_t[:, 0].copy(), piece_tb=piece_t[:, 1].copy(), coef=coef,
-            key=key, first=first, count=count, increment=total,
+            piece_body=body, piece_ta=ta, piece_tb=tb, coef=np.ascontiguousarray(coef.transpose(1, 0, 2)),
+            key=key, first=first, count=count, increment=increment,
         )  # fmt: skip
 
     @property
@@ -219,160 +218,212 @@ class ExactInternal:
             vals = np.empty((4, p.size))
             edges = [0, *runs.tolist(), p.size]
             for lo, hi in pairwise(edges):
-                vals[:, lo:hi] = self.coef[p[lo]].T @ B[:, lo:hi]
+                vals[:, lo:hi] = self.coef[p[lo]] @ B[:, lo:hi]
         else:
-            vals = (B.T[:, None, :] @ self.coef[p])[:, 0, :].T
+            vals = (self.coef[p] @ B.T[:, :, None])[:, :, 0].T
         if wraps is not None:
             vals[2] += (wraps * per_sample(self.increment[:, 0])).ravel()
             vals[3] += (wraps * per_sample(self.increment[:, 1])).ravel()
         return tuple(vals[i].reshape(shape) for i in range(4))  # type: ignore[return-value]
 
 
+class _Ends(NamedTuple):
+    """Pieces (P,): body, phases of both ends, and y, dy/ds, t there."""
+
+    b: NDArray[np.intp]
+    ua: Array
+    ub: Array
+    ya: Array
+    yb: Array
+    dya: Array
+    dyb: Array
+    ta: Array
+    tb: Array
+
+    def take(self, sel: NDArray[np.bool_]) -> _Ends:
+        return _Ends(*(col[sel] for col in self))
+
+
+def _per_body(x: ArrayLike, n: int) -> Array:
+    """A float or an (N,) array as a fresh (N,) float array."""
+    return np.array(np.broadcast_to(np.asarray(x, dtype=float), (n,)))
+
+
+def _halve(forms: JacobiForms, e: _Ends) -> _Ends:
+    """Each piece split at its middle phase (one exact evaluation there)."""
+    mid = 0.5 * (e.ua + e.ub)
+    y, dy, t = forms.state(e.b, mid)
+    cat = np.concatenate
+    return _Ends(
+        cat([e.b, e.b]), cat([e.ua, mid]), cat([mid, e.ub]), cat([e.ya, y]), cat([y, e.yb]),
+        cat([e.dya, dy]), cat([dy, e.dyb]), cat([e.ta, t]), cat([t, e.tb]),
+    )  # fmt: skip
+
+
 def _march(
     forms: JacobiForms, bodies: NDArray[np.intp], direction: float, t_end: Array, sing: Array, step: Array
-) -> tuple[NDArray[np.intp], Array, Array]:
-    """Pieces (body, u_from, u_to) from u0 in ``direction`` until t passes t_end: steps of
-    ``step`` in the phase, then, within a step of a singular phase (a pole of y or a
-    collapse), distances to it shrinking by GRADING, so that each piece spans a bounded
-    ratio of distances to the singularity (and of times, near a pole)."""
-    out_b: list[NDArray[np.intp]] = [np.empty(0, np.intp)]
-    out_a: list[Array] = [np.empty(0)]
-    out_z: list[Array] = [np.empty(0)]
-    start = forms.u0[bodies].copy()
+) -> _Ends:
+    """Pieces from u0 in ``direction`` until t passes t_end: steps of ``step`` in the phase,
+    then, within a step of a singular phase (a pole of y or a collapse), distances to it
+    shrinking by GRADING, so that each piece spans a bounded ratio of distances to the
+    singularity (and of times, near a pole). The exact state at every break point comes
+    from the evaluation that finds where the window ends."""
+    out: list[tuple[Array, ...]] = []
+    start = (forms.u0[bodies], forms.y0[bodies], forms.dy0[bodies], np.zeros(bodies.size))
     n_chunk = 48
+    j = np.arange(1, n_chunk + 1)[None, :]
     for _ in range(400):
-        if not bodies.size:
-            break
-        j = np.arange(1, n_chunk + 1)[None, :]
         s_b = sing[bodies][:, None]
-        u_s = start[:, None]
+        h = step[bodies][:, None]
+        u_s = start[0][:, None]
         dist = np.abs(s_b - u_s)  # inf when there is no singular phase on that side
-        n_uni = np.where(np.isfinite(dist), np.floor(dist / step[bodies][:, None] - 1.0), n_chunk + 1)
-        n_uni = np.maximum(n_uni, 0.0)
-        uni = u_s + direction * step[bodies][:, None] * j
-        w_last = np.where(np.isfinite(dist), dist - step[bodies][:, None] * n_uni, 1.0)
-        geo = s_b - direction * w_last * GRADING ** (j - n_uni)
-        cand = np.where(j <= n_uni, uni, geo)
-        bb = np.repeat(bodies, n_chunk).reshape(cand.shape)
-        t_c = forms.t_of_u(bb.ravel(), cand.ravel()).reshape(cand.shape)
-        passed = direction * t_c >= direction * t_end[bodies][:, None]
+        finite = np.isfinite(dist)
+        n_uni = np.maximum(np.where(finite, np.floor(dist / h - 1.0), n_chunk + 1), 0.0)
+        w_last = np.where(finite, dist - h * n_uni, 1.0)
+        cand = np.where(j <= n_uni, u_s + direction * h * j, s_b - direction * w_last * GRADING ** (j - n_uni))
+        bb = np.repeat(bodies, n_chunk)
+        y, dy, t = (x.reshape(cand.shape) for x in forms.state(bb, cand.ravel()))
+        passed = direction * t >= direction * t_end[bodies][:, None]
         hit = passed.any(axis=1)
         last = np.where(hit, passed.argmax(axis=1), n_chunk - 1)
-        prev = np.concatenate([u_s, cand[:, :-1]], axis=1)
-        keep = j - 1 <= last[:, None]
-        out_b.append(bb[keep])
-        out_a.append(prev[keep])
-        out_z.append(cand[keep])
-        if not np.all(np.isfinite(t_c[~hit])):
+        keep = (j - 1 <= last[:, None]).ravel()
+        if not np.all(np.isfinite(t.ravel()[keep])):  # (candidates beyond the window's end may be)
             raise ValueError("the internal motion's time t(u) is not finite inside the window")
-        start = cand[np.arange(bodies.size), last][~hit]
+        ends = (cand, y, dy, t)
+        starts = [np.concatenate([s[:, None], x[:, :-1]], axis=1) for s, x in zip(start, ends, strict=True)]
+        ua, ya, dya, ta = (x.ravel()[keep] for x in starts)
+        ub, yb, dyb, tb = (x.ravel()[keep] for x in ends)
+        if direction < 0.0:  # pieces run forwards in time
+            ua, ub, ya, yb, dya, dyb, ta, tb = ub, ua, yb, ya, dyb, dya, tb, ta
+        out.append((bb[keep], ua, ub, ya, yb, dya, dyb, ta, tb))
+        if hit.all():
+            break
+        rows = np.arange(bodies.size)[~hit]
+        start = tuple(x[rows, -1] for x in ends)
         bodies = bodies[~hit]
     else:
         raise ValueError("the time window is too long for the internal motion's phase (over 19,000 pieces)")
-    return np.concatenate(out_b), np.concatenate(out_a), np.concatenate(out_z)
+    if len(out) == 1:
+        return _Ends(*out[0])
+    return _Ends(*(np.concatenate(col) for col in zip(*out, strict=True)))
 
 
-def _newton_nodes(
-    forms: JacobiForms, b: NDArray[np.intp], t: Array, lo: Array, hi: Array, u: Array
-) -> tuple[Array, Array, Array]:
-    """u with t(u) = t from a close guess, and (z, dz/du) there: Halley steps (t' = c z,
-    t'' = c dz/du are known) kept inside [lo, hi]; points not converged after a few steps
-    go to the safeguarded :meth:`JacobiForms.u_of_t`."""
+def _nodes(
+    forms: JacobiForms, b: NDArray[np.intp], t: Array, lo: Array, hi: Array, u: Array, h: Array, depth: int = 0
+) -> tuple[Array, Array]:
+    """(z, dz/du) where t(u) = t, from a guess u within about 1e-3 h (h: the piece's phase
+    length): one exact evaluation at the guess, a Halley step (t' = c z, t'' = c dz/du),
+    then a Newton step and the values there from the Taylor series at the guess, whose
+    derivatives the equation of motion gives (forms.derivatives). The Taylor step also
+    carries the phase beyond float resolution, which matters next to a pole of z(u).
+    Guesses further off take Halley steps of exact evaluations first."""
     c = forms.I[b] * forms.sgn[b] / (2.0 * forms.omega[b])
     G0 = forms.G0[b]
-    tol = 1e-5 * np.maximum(1.0, np.abs(u))
-    for _ in range(6):
-        z, dz, G = forms.z(b, u)
-        f = c * (G - G0) - t
-        fp, fpp = c * z, c * dz
-        step = f / fp
-        step = step / (1.0 - 0.5 * step * fpp / fp)
-        if np.all(np.abs(step) <= tol):
-            # Halley converges cubically: after a step below 1e-5 the error is ~1e-15 or
-            # less; z and dz/du at the new point follow from here by Taylor's formula with
-            # the derivatives the equation of motion gives (errors ~step^4, step^3)
-            d = -step
-            z2, z3 = forms.curvature(b, z, dz)
-            return (
-                np.clip(u + d, lo, hi),
-                z + d * (dz + 0.5 * d * (z2 + d * z3 / 3.0)),
-                dz + d * (z2 + 0.5 * d * z3),
-            )
-        u = np.clip(u - step, lo, hi)
-    slow = ~(np.abs(step) <= tol)
-    u[slow] = forms.u_of_t(b[slow], t[slow], lo[slow], hi[slow], u[slow])
-    z, dz, _ = forms.z(b, u)
-    return u, z, dz
+    z, dz, G = forms.z(b, u)
+    f = c * (G - G0) - t
+    s = f / (c * z)
+    s = s / (1.0 - 0.5 * s * dz / z)  # Halley
+    # accepted: |s| <= 2e-3 h while the nearest singularity of z(u) (a double pole at
+    # worst) is >= 1.5 h away, so that the Halley error (~ (s/h)^3 h) and the Taylor
+    # remainders below (~ 30 (s / 1.5 h)^6) stay below the rounding of z
+    ok = np.abs(s) <= 2e-3 * h
+    z2, z3, z4, z5, z6 = forms.derivatives(b, z, dz)
+    d = -s
+    g1 = G + d * (z + d * (0.5 * dz + d * (z2 / 6.0 + d * (z3 / 24.0 + d * z4 / 120.0))))
+    zd = z + d * (dz + d * (0.5 * z2 + d * (z3 / 6.0 + d * z4 / 24.0)))
+    d = d - (c * (g1 - G0) - t) / (c * zd)  # Newton on the Taylor series
+    z_n = z + d * (dz + d * (0.5 * z2 + d * (z3 / 6.0 + d * (z4 / 24.0 + d * (z5 / 120.0 + d * z6 / 720.0)))))
+    dz_n = dz + d * (z2 + d * (0.5 * z3 + d * (z4 / 6.0 + d * (z5 / 24.0 + d * z6 / 120.0))))
+    if not ok.all():
+        sl = np.flatnonzero(~ok)
+        lo_s, hi_s = lo[sl], hi[sl]
+        if depth < 4:
+            u_s = np.minimum(np.maximum(u[sl] - s[sl], lo_s), hi_s)
+        else:  # not converging: the safeguarded Newton-bisection
+            u_s = forms.u_of_t(b[sl], t[sl], lo_s, hi_s, u[sl])
+        z_n[sl], dz_n[sl] = _nodes(forms, b[sl], t[sl], lo_s, hi_s, u_s, h[sl], depth + 1)
+    return z_n, dz_n
 
 
-def _pieces(
-    forms: JacobiForms,
-    p_alpha: Array,
-    p_beta: Array,
-    b: NDArray[np.intp],
-    u_a: Array,
-    u_b: Array,
-    t_a: Array,
-    t_b: Array,
-    ya: Array,
-    yb: Array,
-    dya: Array,
-    dyb: Array,
-) -> tuple[Array, Array]:
-    """Chebyshev coefficients (P, DEGREE + 2, 4) of the pieces and their tail ratios (the
-    last two coefficients against the series' size; for the angles, against the angle)."""
-    d = DEGREE
-    xs = lobatto(d)
-    P = b.size
-    tn = 0.5 * (t_a + t_b)[:, None] + 0.5 * (t_b - t_a)[:, None] * xs[None, :]
-    bn = np.repeat(b, d + 1).reshape(P, d + 1)
-    # cubic Hermite guess of u(t) from the ends (du/dt = 2 omega / (I y)), then Newton
-    k = 2.0 * forms.omega[b] / forms.I[b]
-    h = t_b - t_a
-    s_ = (0.5 * (xs + 1.0))[None, :]
-    h00, h10 = (1 + 2 * s_) * (1 - s_) ** 2, s_ * (1 - s_) ** 2
-    h01, h11 = s_ * s_ * (3 - 2 * s_), s_ * s_ * (s_ - 1)
-    guess = h00 * u_a[:, None] + h10 * (h * k / ya)[:, None] + h01 * u_b[:, None] + h11 * (h * k / yb)[:, None]
-    lo = np.minimum(u_a, u_b)[:, None] + 0.0 * s_
-    hi = np.maximum(u_a, u_b)[:, None] + 0.0 * s_
-    un = np.clip(guess, lo, hi)
-    inner = np.s_[:, 1:-1]
-    _u_in, z_in, dz_in = _newton_nodes(
-        forms, bn[inner].ravel(), tn[inner].ravel(), lo[inner].ravel(), hi[inner].ravel(), un[inner].ravel()
+@lru_cache(maxsize=4)
+def _hermite(degree: int) -> Array:
+    """Quintic Hermite weights (6, degree - 1) at the inner Lobatto nodes mapped to [0, 1],
+    for the value, first and second derivative at 0, then the same at 1."""
+    s = 0.5 * (lobatto(degree)[1:-1] + 1.0)
+    s2, s3 = s * s, s**3
+    w = np.array(
+        [
+            1 - 10 * s3 + 15 * s3 * s - 6 * s3 * s2,
+            s - 6 * s3 + 8 * s3 * s - 3 * s3 * s2,
+            0.5 * s2 - 1.5 * s3 + 1.5 * s3 * s - 0.5 * s3 * s2,
+            10 * s3 - 15 * s3 * s + 6 * s3 * s2,
+            -4 * s3 + 7 * s3 * s - 3 * s3 * s2,
+            0.5 * s3 - s3 * s + 0.5 * s3 * s2,
+        ]
     )
+    w.setflags(write=False)
+    return w
+
+
+def _pieces(forms: JacobiForms, p_alpha: Array, p_beta: Array, e: _Ends) -> tuple[Array, Array]:
+    """Chebyshev coefficients (4, P, DEGREE + 2) of lambda, p_lambda, alpha_int, beta on the
+    pieces, and their tail ratios (the last two coefficients against the series' size; for
+    the angles, against the angle)."""
+    d = DEGREE
+    b = e.b
+    P = b.size
+    half = 0.5 * (e.tb - e.ta)
+    tn = (0.5 * (e.ta + e.tb))[:, None] + half[:, None] * lobatto(d)[None, 1:-1]
+    # quintic Hermite guess of u(t) from the ends: du/dt = 2 omega / (I y) and
+    # d2u/dt2 = -4 omega (dy/ds) / (I^2 y^3), in the piece's own time (t - t_a) / (t_b - t_a)
+    hh = 2.0 * half
+    k1 = 2.0 * forms.omega[b] / forms.I[b] * hh
+    k2 = -(k1 * k1) / forms.omega[b]
+    ra, rb = 1.0 / e.ya, 1.0 / e.yb
+    w = _hermite(d)
+    cols = np.stack([e.ua, k1 * ra, k2 * e.dya * ra**3, e.ub, k1 * rb, k2 * e.dyb * rb**3], axis=1)
+    guess = cols @ w
+    lo = np.minimum(e.ua, e.ub)[:, None]
+    hi = np.maximum(e.ua, e.ub)[:, None]
+    guess = np.minimum(np.maximum(guess, lo), hi)
+    shape = guess.shape
+    bn = np.repeat(b, d - 1)
+    z_in, dz_in = _nodes(
+        forms, bn, tn.ravel(), np.broadcast_to(lo, shape).ravel(), np.broadcast_to(hi, shape).ravel(),
+        guess.ravel(), np.repeat(hi[:, 0] - lo[:, 0], d - 1),
+    )  # fmt: skip
     sg, om = forms.sgn[b][:, None], forms.omega[b][:, None]
-    y = np.empty((P, d + 1))
-    dy_ds = np.empty((P, d + 1))
-    y[inner] = sg * z_in.reshape(P, d - 1)
-    dy_ds[inner] = sg * om * dz_in.reshape(P, d - 1)
-    y[:, 0], y[:, -1] = ya, yb
-    dy_ds[:, 0], dy_ds[:, -1] = dya, dyb
+    y = np.concatenate([e.ya[:, None], sg * z_in.reshape(shape), e.yb[:, None]], axis=1)
+    dy_ds = np.concatenate([e.dya[:, None], (sg * om) * dz_in.reshape(shape), e.dyb[:, None]], axis=1)
     y = np.maximum(y, 1.0)
     ym1 = y - 1.0
-    lam = 0.5 * np.log1p(ym1 + np.sqrt(ym1 * (y + 1.0)))
-    sh2 = np.sqrt(ym1 * (y + 1.0))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        p_lam = np.where(sh2 > 0.0, dy_ds / sh2, 0.0)
-        I = forms.I[b][:, None]
-        pa, pb = p_alpha[b][:, None], p_beta[b][:, None]
-        den = I * ym1 * (y + 1.0)
-        a_rate = (y * pa + pb) / den
-        b_rate = (pa + y * pb) / den
-    vals = np.stack([lam, p_lam, a_rate, b_rate], axis=-1)  # (P, d + 1, 4)
-    c = coefficient_matrix(d) @ vals  # (P, d + 1, 4), one batched matrix product
-    finite = np.all(np.isfinite(c), axis=(1, 2))
-    c = np.where(np.isfinite(c), c, 0.0)
-    size = np.max(np.abs(c), axis=1)
-    tail = np.abs(c[:, -1]) + np.abs(c[:, -2])
-    half = 0.5 * (t_b - t_a)
+    sh2sq = ym1 * (y + 1.0)  # sinh^2 2 lambda
+    sh2 = np.sqrt(sh2sq)
+    vals = np.empty((4, P, d + 1))
+    np.log1p(ym1 + sh2, out=vals[0])
+    vals[0] *= 0.5
+    np.divide(dy_ds, sh2, out=vals[1], where=sh2 > 0.0)
+    vals[1][sh2 <= 0.0] = 0.0
+    pa, pb = p_alpha[b][:, None], p_beta[b][:, None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        den = forms.I[b][:, None] * sh2sq
+        np.divide(y * pa + pb, den, out=vals[2])
+        np.divide(pa + y * pb, den, out=vals[3])
+    c = vals @ coefficient_matrix(d).T  # (4, P, d + 1), one batched matrix product
+    finite = np.isfinite(c)
+    all_finite = finite.all(axis=(0, 2))
+    if not all_finite.all():
+        c = np.where(finite, c, 0.0)
+    size = np.abs(c).max(axis=2)  # (4, P)
+    tail = np.abs(c[:, :, -1]) + np.abs(c[:, :, -2])
     # angles: their error is the rate's tail times the half-length; compare with the angle scale
-    ang_scale = np.maximum(size[:, 2:] * np.abs(half)[:, None], 1.0)
+    ah = np.abs(half)
     ratio = np.maximum(
-        np.max(tail[:, :2] / np.maximum(size[:, :2], 1e-300), axis=1),
-        np.max(tail[:, 2:] * np.abs(half)[:, None] / ang_scale, axis=1),
+        (tail[:2] / np.maximum(size[:2], 1e-300)).max(axis=0),
+        (tail[2:] * ah / np.maximum(size[2:] * ah, 1.0)).max(axis=0),
     )
-    ratio = np.where(finite, ratio, np.inf)
-    out = np.zeros((P, d + 2, 4))
-    out[:, : d + 1, :2] = c[:, :, :2]
-    out[:, :, 2:] = (antiderivative_matrix(d) @ c[:, :, 2:]) * half[:, None, None]
+    ratio = np.where(all_finite, ratio, np.inf)
+    out = np.zeros((4, P, d + 2))
+    out[:2, :, : d + 1] = c[:2]
+    out[2:] = (c[2:] @ antiderivative_matrix(d).T) * half[None, :, None]
     return out, ratio

@@ -72,6 +72,8 @@ class JacobiForms:
     periodic: NDArray[np.bool_]
     cubic: Array  # (N, 3): a, b, c of (dz/ds)^2 = a z^3 + b z^2 + c z + d
     Ec: Array  # complete E(m)
+    y0: Array  # y = cosh 2 lam at t = 0
+    dy0: Array  # dy/ds at t = 0
 
     # -- construction -----------------------------------------------------------------
     @classmethod
@@ -94,7 +96,7 @@ class JacobiForms:
         else:
             cols = np.broadcast_arrays(*(np.atleast_1d(np.asarray(x, dtype=float)) for x in args))
             rows = [_body(*vals) for vals in zip(*(col.tolist() for col in cols), strict=True)]
-        cols_t = np.array(rows, dtype=float).T.copy()  # (19, N): the fields of _body, in its order
+        cols_t = np.array(rows, dtype=float).T.copy()  # (21, N): the fields of _body, in its order
         f = dict(zip(_BODY_FIELDS, cols_t, strict=True))
         form = f.pop("form").astype(np.int_)
         flags = {k: f.pop(k).astype(bool) for k in ("collapse_lo", "collapse_hi", "periodic")}
@@ -108,11 +110,18 @@ class JacobiForms:
         """(z, dz/du, int z du) at phases u of bodies b (the antiderivative up to a constant)."""
         return _values(self.form[b], self.r1[b], self.D[b], self.Dt[b], self.m[b], self.K[b], self.Ec[b], u)
 
-    def curvature(self, b: IntArray, z: Array, dz: Array) -> tuple[Array, Array]:
-        """(d^2 z/du^2, d^3 z/du^3) from the equation of motion: d^2 z/ds^2 = P'(z) / 2."""
+    def derivatives(self, b: IntArray, z: Array, dz: Array) -> tuple[Array, Array, Array, Array, Array]:
+        """d^k z / du^k for k = 2..6 from z, dz/du and the equation of motion
+        d^2 z/ds^2 = P'(z) / 2 (u = omega s): z'' = P'(z) / (2 omega^2), then differentiated."""
         a, bb, c = self.cubic[b, 0], self.cubic[b, 1], self.cubic[b, 2]
         w2 = 2.0 * self.omega[b] ** 2
-        return ((3.0 * a * z + 2.0 * bb) * z + c) / w2, (6.0 * a * z + 2.0 * bb) * dz / w2
+        p2 = 6.0 * a * z + 2.0 * bb  # P''(z); the third derivative is 6 a
+        z2 = ((3.0 * a * z + 2.0 * bb) * z + c) / w2
+        z3 = p2 * dz / w2
+        z4 = (6.0 * a * dz * dz + p2 * z2) / w2
+        z5 = (18.0 * a * dz * z2 + p2 * z3) / w2
+        z6 = (18.0 * a * z2 * z2 + 24.0 * a * dz * z3 + p2 * z4) / w2
+        return z2, z3, z4, z5, z6
 
     def _G(self, b: IntArray, u: Array) -> Array:
         return self.z(b, u)[2]
@@ -225,7 +234,7 @@ def _values(
 #: what :func:`_body` returns, in order (the flags and the form as floats)
 _BODY_FIELDS = (
     "I", "sgn", "form", "r1", "D", "Dt", "m", "K", "omega", "u0", "u_lo", "u_hi",
-    "collapse_lo", "collapse_hi", "periodic", "a", "b", "c", "Ec",
+    "collapse_lo", "collapse_hi", "periodic", "a", "b", "c", "Ec", "y0", "dy0",
 )  # fmt: skip
 
 
@@ -268,7 +277,8 @@ def _body(I: float, C5sq: float, B1: float, B2: float, sigma1: float, y0: float,
     u_lo, u_hi, c_lo, c_hi = _reachable(form, r1, D, m, K, u0, sgn)
     periodic = form == BOUNDED and m < 1.0 and not c_lo and not c_hi
     return (
-        I, sgn, form, r1, D, Dt, m, K, omega, u0, u_lo, u_hi, c_lo, c_hi, periodic, a, b, c, float(ellipe(m)),
+        I, sgn, form, r1, D, Dt, m, K, omega, u0, u_lo, u_hi, c_lo, c_hi, periodic,
+        a, b, c, float(ellipe(m)), y0, dy_ds0,
     )  # fmt: skip
 
 
