@@ -133,7 +133,7 @@ def simulate_batch(
         p_b = np.array([s.p_beta for s in st])
         if model == "incompressible":
             sel = np.searchsorted(idx, ii)
-            sub = JacobiForms(**{k: getattr(forms, k)[sel] for k in forms.__dataclass_fields__})
+            sub = forms.subset(sel)
             c_lo, c_hi = sub.time_bounds()
             for j in range(ii.size):
                 if c_hi[j] < t_hi[j]:

@@ -312,21 +312,18 @@ def _nodes(
     forms: JacobiForms, b: NDArray[np.intp], t: Array, lo: Array, hi: Array, u: Array, h: Array, depth: int = 0
 ) -> tuple[Array, Array]:
     """(z, dz/du) where t(u) = t, from a guess u within about 1e-3 h (h: the piece's phase
-    length): one exact evaluation at the guess, a Halley step (t' = c z, t'' = c dz/du),
-    then a Newton step and the values there from the Taylor series at the guess, whose
-    derivatives the equation of motion gives (forms.derivatives). The Taylor step also
-    carries the phase beyond float resolution, which matters next to a pole of z(u).
-    Guesses further off take Halley steps of exact evaluations first."""
-    c = forms.I[b] * forms.sgn[b] / (2.0 * forms.omega[b])
-    G0 = forms.G0[b]
+    length; all arguments broadcast together, b indexes the bodies): one exact evaluation
+    at the guess, a Halley step (t' = c z, t'' = c dz/du), then a Newton step and the
+    values there from the Taylor series at the guess, whose derivatives the equation of
+    motion gives (forms.derivatives). The Taylor step also carries the phase beyond float
+    resolution, which matters next to a pole of z(u). Guesses further off take Halley
+    steps of exact evaluations first."""
+    c = forms.at(forms.c_t, b)
+    G0 = forms.at(forms.G0, b)
     z, dz, G = forms.z(b, u)
     f = c * (G - G0) - t
     s = f / (c * z)
     s = s / (1.0 - 0.5 * s * dz / z)  # Halley
-    # accepted: |s| <= 2e-3 h while the nearest singularity of z(u) (a double pole at
-    # worst) is >= 1.5 h away, so that the Halley error (~ (s/h)^3 h) and the Taylor
-    # remainders below (~ 30 (s / 1.5 h)^6) stay below the rounding of z
-    ok = np.abs(s) <= 2e-3 * h
     z2, z3, z4, z5, z6 = forms.derivatives(b, z, dz)
     d = -s
     g1 = G + d * (z + d * (0.5 * dz + d * (z2 / 6.0 + d * (z3 / 24.0 + d * z4 / 120.0))))
@@ -334,14 +331,19 @@ def _nodes(
     d = d - (c * (g1 - G0) - t) / (c * zd)  # Newton on the Taylor series
     z_n = z + d * (dz + d * (0.5 * z2 + d * (z3 / 6.0 + d * (z4 / 24.0 + d * (z5 / 120.0 + d * z6 / 720.0)))))
     dz_n = dz + d * (z2 + d * (0.5 * z3 + d * (z4 / 6.0 + d * (z5 / 24.0 + d * z6 / 120.0))))
-    if not ok.all():
-        sl = np.flatnonzero(~ok)
-        lo_s, hi_s = lo[sl], hi[sl]
+    # accepted: |s| <= 2e-3 h while the nearest singularity of z(u) (a double pole at
+    # worst) is >= 1.5 h away, so that the Halley error (~ (s/h)^3 h) and the Taylor
+    # remainders (~ 30 (s / 1.5 h)^6) stay below the rounding of z
+    slow = np.abs(s) > 2e-3 * h
+    if slow.any():
+        sl = np.nonzero(slow)
+        full = np.broadcast_shapes(np.shape(b), np.shape(t), np.shape(lo), np.shape(u))
+        b_s, t_s, lo_s, hi_s, u_s, h_s = (np.broadcast_to(x, full)[sl] for x in (b, t, lo, hi, u, h))
         if depth < 4:
-            u_s = np.minimum(np.maximum(u[sl] - s[sl], lo_s), hi_s)
+            u_n = np.minimum(np.maximum(u_s - s[sl], lo_s), hi_s)
         else:  # not converging: the safeguarded Newton-bisection
-            u_s = forms.u_of_t(b[sl], t[sl], lo_s, hi_s, u[sl])
-        z_n[sl], dz_n[sl] = _nodes(forms, b[sl], t[sl], lo_s, hi_s, u_s, h[sl], depth + 1)
+            u_n = forms.u_of_t(b_s, t_s, lo_s.copy(), hi_s.copy(), u_s)
+        z_n[sl], dz_n[sl] = _nodes(forms, b_s, t_s, lo_s, hi_s, u_n, h_s, depth + 1)
     return z_n, dz_n
 
 
@@ -370,50 +372,42 @@ def _pieces(forms: JacobiForms, p_alpha: Array, p_beta: Array, e: _Ends) -> tupl
     pieces, and their tail ratios (the last two coefficients against the series' size; for
     the angles, against the angle)."""
     d = DEGREE
-    b = e.b
-    P = b.size
+    at = forms.at
+    b = e.b[:, None]  # per-piece constants broadcast over the nodes
+    P = e.b.size
     half = 0.5 * (e.tb - e.ta)
     tn = (0.5 * (e.ta + e.tb))[:, None] + half[:, None] * lobatto(d)[None, 1:-1]
     # quintic Hermite guess of u(t) from the ends: du/dt = 2 omega / (I y) and
     # d2u/dt2 = -4 omega (dy/ds) / (I^2 y^3), in the piece's own time (t - t_a) / (t_b - t_a)
-    hh = 2.0 * half
-    k1 = 2.0 * forms.omega[b] / forms.I[b] * hh
-    k2 = -(k1 * k1) / forms.omega[b]
+    om = at(forms.omega, e.b)
+    k1 = (at(forms.sgn, e.b) / at(forms.c_t, e.b)) * (2.0 * half)  # 2 omega / I = sgn / c_t
+    k2 = -(k1 * k1) / om
     ra, rb = 1.0 / e.ya, 1.0 / e.yb
-    w = _hermite(d)
-    cols = np.stack([e.ua, k1 * ra, k2 * e.dya * ra**3, e.ub, k1 * rb, k2 * e.dyb * rb**3], axis=1)
-    guess = cols @ w
+    cols = np.array([e.ua, k1 * ra, k2 * e.dya * ra**3, e.ub, k1 * rb, k2 * e.dyb * rb**3])
     lo = np.minimum(e.ua, e.ub)[:, None]
     hi = np.maximum(e.ua, e.ub)[:, None]
-    guess = np.minimum(np.maximum(guess, lo), hi)
-    shape = guess.shape
-    bn = np.repeat(b, d - 1)
-    z_in, dz_in = _nodes(
-        forms, bn, tn.ravel(), np.broadcast_to(lo, shape).ravel(), np.broadcast_to(hi, shape).ravel(),
-        guess.ravel(), np.repeat(hi[:, 0] - lo[:, 0], d - 1),
-    )  # fmt: skip
-    sg, om = forms.sgn[b][:, None], forms.omega[b][:, None]
-    y = np.concatenate([e.ya[:, None], sg * z_in.reshape(shape), e.yb[:, None]], axis=1)
-    dy_ds = np.concatenate([e.dya[:, None], (sg * om) * dz_in.reshape(shape), e.dyb[:, None]], axis=1)
+    guess = np.minimum(np.maximum(cols.T @ _hermite(d), lo), hi)
+    z_in, dz_in = _nodes(forms, b, tn, lo, hi, guess, hi - lo)
+    sg = at(forms.sgn, b)
+    y = np.concatenate([e.ya[:, None], sg * z_in, e.yb[:, None]], axis=1)
+    dy_ds = np.concatenate([e.dya[:, None], (sg * at(forms.omega, b)) * dz_in, e.dyb[:, None]], axis=1)
     y = np.maximum(y, 1.0)
     ym1 = y - 1.0
     sh2sq = ym1 * (y + 1.0)  # sinh^2 2 lambda
     sh2 = np.sqrt(sh2sq)
-    vals = np.empty((4, P, d + 1))
+    vals = np.zeros((4, P, d + 1))
     np.log1p(ym1 + sh2, out=vals[0])
     vals[0] *= 0.5
     np.divide(dy_ds, sh2, out=vals[1], where=sh2 > 0.0)
-    vals[1][sh2 <= 0.0] = 0.0
-    pa, pb = p_alpha[b][:, None], p_beta[b][:, None]
+    pa, pb = at(p_alpha, b), at(p_beta, b)
     with np.errstate(divide="ignore", invalid="ignore"):
-        den = forms.I[b][:, None] * sh2sq
+        den = at(forms.I, b) * sh2sq
         np.divide(y * pa + pb, den, out=vals[2])
         np.divide(pa + y * pb, den, out=vals[3])
     c = vals @ coefficient_matrix(d).T  # (4, P, d + 1), one batched matrix product
-    finite = np.isfinite(c)
-    all_finite = finite.all(axis=(0, 2))
-    if not all_finite.all():
-        c = np.where(finite, c, 0.0)
+    finite = np.isfinite(c).all(axis=(0, 2))
+    if not finite.all():
+        c = np.where(np.isfinite(c), c, 0.0)
     size = np.abs(c).max(axis=2)  # (4, P)
     tail = np.abs(c[:, :, -1]) + np.abs(c[:, :, -2])
     # angles: their error is the rate's tail times the half-length; compare with the angle scale
@@ -422,7 +416,7 @@ def _pieces(forms: JacobiForms, p_alpha: Array, p_beta: Array, e: _Ends) -> tupl
         (tail[:2] / np.maximum(size[:2], 1e-300)).max(axis=0),
         (tail[2:] * ah / np.maximum(size[2:] * ah, 1.0)).max(axis=0),
     )
-    ratio = np.where(all_finite, ratio, np.inf)
+    ratio = np.where(finite, ratio, np.inf)
     out = np.zeros((4, P, d + 2))
     out[:2, :, : d + 1] = c[:2]
     out[2:] = (c[2:] @ antiderivative_matrix(d).T) * half[None, :, None]

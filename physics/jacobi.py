@@ -43,6 +43,7 @@ Array = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 
 REST, BOUNDED, ESCAPE, ONE_ROOT, UNSUPPORTED = 0, 1, 2, 3, -1
+MIXED = -2  # JacobiForms.single when the bodies have different forms
 
 
 @dataclass(frozen=True)
@@ -70,10 +71,17 @@ class JacobiForms:
     collapse_lo: NDArray[np.bool_]
     collapse_hi: NDArray[np.bool_]
     periodic: NDArray[np.bool_]
-    cubic: Array  # (N, 3): a, b, c of (dz/ds)^2 = a z^3 + b z^2 + c z + d
+    ca: Array  # a, b, c of (dz/ds)^2 = a z^3 + b z^2 + c z + d
+    cb: Array
+    cc: Array
     Ec: Array  # complete E(m)
     y0: Array  # y = cosh 2 lam at t = 0
     dy0: Array  # dy/ds at t = 0
+    c_t: Array  # dt/du = c_t z, c_t = I sgn / (2 omega)
+    inv2K: Array  # 1 / (2 K), 0 where K is infinite (m = 1)
+    KmE2: Array  # 2 (K - E), 0 where K is infinite
+    w2inv: Array  # 1 / (2 omega^2): d^2 z/du^2 = P'(z) w2inv
+    single: int  # the form every body has, or MIXED
 
     # -- construction -----------------------------------------------------------------
     @classmethod
@@ -96,31 +104,60 @@ class JacobiForms:
         else:
             cols = np.broadcast_arrays(*(np.atleast_1d(np.asarray(x, dtype=float)) for x in args))
             rows = [_body(*vals) for vals in zip(*(col.tolist() for col in cols), strict=True)]
-        cols_t = np.array(rows, dtype=float).T.copy()  # (21, N): the fields of _body, in its order
+        cols_t = np.array(rows, dtype=float).T.copy()  # the fields of _body, in its order
         f = dict(zip(_BODY_FIELDS, cols_t, strict=True))
         form = f.pop("form").astype(np.int_)
         flags = {k: f.pop(k).astype(bool) for k in ("collapse_lo", "collapse_hi", "periodic")}
-        cubic = cols_t[15:18].T
-        del f["a"], f["b"], f["c"]
-        G0 = _values(form, f["r1"], f["D"], f["Dt"], f["m"], f["K"], f["Ec"], f["u0"])[2]
-        return cls(form=form, G0=np.where(form == UNSUPPORTED, 0.0, G0), cubic=cubic, **flags, **f)  # type: ignore[arg-type]
+        forms_present = set(form.tolist())
+        single = forms_present.pop() if len(forms_present) == 1 else MIXED
+        fo = cls(form=form, G0=np.zeros(form.size), single=single, **flags, **f)  # type: ignore[arg-type]
+        G0 = fo.z(np.arange(form.size), fo.u0)[2]
+        object.__setattr__(fo, "G0", np.where(form == UNSUPPORTED, 0.0, G0))
+        return fo
 
     # -- the closed forms ---------------------------------------------------------------
+    def subset(self, sel: IntArray) -> JacobiForms:
+        """The bodies ``sel`` (an index array) as forms of their own."""
+        fields = {k: getattr(self, k)[sel] for k in self.__dataclass_fields__ if k != "single"}
+        present = set(fields["form"].tolist())
+        return JacobiForms(**fields, single=present.pop() if len(present) == 1 else MIXED)
+
+    def at(self, arr: Array, b: IntArray) -> Array:
+        """arr[b], or arr itself for a single body (an array (1,) broadcasts)."""
+        return arr if arr.shape[0] == 1 else arr[b]
+
     def z(self, b: IntArray, u: Array) -> tuple[Array, Array, Array]:
         """(z, dz/du, int z du) at phases u of bodies b (the antiderivative up to a constant)."""
-        return _values(self.form[b], self.r1[b], self.D[b], self.Dt[b], self.m[b], self.K[b], self.Ec[b], u)
+        u = np.asarray(u, dtype=float)
+        at = self.at
+        if self.single != MIXED:
+            return _form_values(
+                self.single, at(self.r1, b), at(self.D, b), at(self.Dt, b), at(self.m, b),
+                at(self.inv2K, b), at(self.KmE2, b), u,
+            )  # fmt: skip
+        b, u = np.broadcast_arrays(b, u)
+        form = self.form[b]
+        z, dz, G = np.empty(u.shape), np.empty(u.shape), np.empty(u.shape)
+        for f in np.unique(form):
+            sel = form == f
+            bs = b[sel]
+            z[sel], dz[sel], G[sel] = _form_values(
+                int(f), self.r1[bs], self.D[bs], self.Dt[bs], self.m[bs], self.inv2K[bs], self.KmE2[bs], u[sel]
+            )
+        return z, dz, G
 
     def derivatives(self, b: IntArray, z: Array, dz: Array) -> tuple[Array, Array, Array, Array, Array]:
         """d^k z / du^k for k = 2..6 from z, dz/du and the equation of motion
         d^2 z/ds^2 = P'(z) / 2 (u = omega s): z'' = P'(z) / (2 omega^2), then differentiated."""
-        a, bb, c = self.cubic[b, 0], self.cubic[b, 1], self.cubic[b, 2]
-        w2 = 2.0 * self.omega[b] ** 2
-        p2 = 6.0 * a * z + 2.0 * bb  # P''(z); the third derivative is 6 a
-        z2 = ((3.0 * a * z + 2.0 * bb) * z + c) / w2
-        z3 = p2 * dz / w2
-        z4 = (6.0 * a * dz * dz + p2 * z2) / w2
-        z5 = (18.0 * a * dz * z2 + p2 * z3) / w2
-        z6 = (18.0 * a * z2 * z2 + 24.0 * a * dz * z3 + p2 * z4) / w2
+        at = self.at
+        a, bb, c, w = at(self.ca, b), at(self.cb, b), at(self.cc, b), at(self.w2inv, b)
+        a6w = 6.0 * a * w
+        p2w = a6w * z + 2.0 * bb * w  # P''(z) / (2 omega^2); the third derivative of P is 6 a
+        z2 = ((3.0 * a * z + 2.0 * bb) * z + c) * w
+        z3 = p2w * dz
+        z4 = a6w * dz * dz + p2w * z2
+        z5 = 3.0 * a6w * dz * z2 + p2w * z3
+        z6 = a6w * (3.0 * z2 * z2 + 4.0 * dz * z3) + p2w * z4
         return z2, z3, z4, z5, z6
 
     def _G(self, b: IntArray, u: Array) -> Array:
@@ -128,13 +165,13 @@ class JacobiForms:
 
     def t_of_u(self, b: IntArray, u: Array) -> Array:
         """t(u) = (I/2) int y ds (eq70) with t(u0) = 0."""
-        return self.I[b] * self.sgn[b] / (2.0 * self.omega[b]) * (self._G(b, u) - self.G0[b])
+        return self.at(self.c_t, b) * (self._G(b, u) - self.at(self.G0, b))
 
     def state(self, b: IntArray, u: Array) -> tuple[Array, Array, Array]:
         """(y, dy/ds, t) at phases u."""
         z, dz, G = self.z(b, u)
-        sg, om = self.sgn[b], self.omega[b]
-        return sg * z, sg * om * dz, self.I[b] * sg / (2.0 * om) * (G - self.G0[b])
+        sg = self.at(self.sgn, b)
+        return sg * z, (sg * self.at(self.omega, b)) * dz, self.at(self.c_t, b) * (G - self.at(self.G0, b))
 
     @property
     def period_t(self) -> Array:
@@ -191,7 +228,7 @@ class JacobiForms:
 
 
 def _form_values(
-    form: int, r1: Array, D: Array, Dt: Array, m: Array, K: Array, Ec: Array, u: Array
+    form: int, r1: Array, D: Array, Dt: Array, m: Array, inv2K: Array, KmE2: Array, u: Array
 ) -> tuple[Array, Array, Array]:
     """(z, dz/du, int z du) of one Jacobi form (see the module docstring).
 
@@ -201,32 +238,21 @@ def _form_values(
     if form == REST or form == UNSUPPORTED:
         return r1 + 0.0 * u, 0.0 * u, r1 * u
     sn, cn, dn, _ = ellipj(u, m)
+    k = np.round(u * inv2K)
     with np.errstate(divide="ignore", invalid="ignore"):
-        k = np.where(np.isfinite(K), np.round(u / (2.0 * K)), 0.0)
-        sgn_k = 1.0 - 2.0 * (np.abs(k) % 2.0)
-        umE = np.where(k != 0.0, 2.0 * k * (K - Ec), 0.0) + sgn_k * (m / 3.0) * sn**3 * elliprd(cn * cn, dn * dn, 1.0)
+        umE = k * KmE2 + ((1.0 - 2.0 * (k % 2.0)) * m) * (sn * sn * sn) * (elliprd(cn * cn, dn * dn, 1.0) / 3.0)
         if form == BOUNDED:
-            return r1 + D * sn * sn, 2.0 * D * sn * cn * dn, r1 * u + Dt * umE
+            return r1 + D * (sn * sn), (2.0 * D) * (sn * cn * dn), r1 * u + Dt * umE
+        cd = cn * dn
         if form == ESCAPE:
-            return r1 + D / (sn * sn), -2.0 * D * cn * dn / sn**3, r1 * u + D * (umE - cn * dn / sn)
-        opc = 1.0 + cn
-        return r1 + D * (1.0 - cn) / opc, 2.0 * D * sn * dn / opc**2, r1 * u + D * (2.0 * umE - u + 2.0 * sn * dn / opc)
-
-
-def _values(
-    form: NDArray[np.int_], r1: Array, D: Array, Dt: Array, m: Array, K: Array, Ec: Array, u: Array
-) -> tuple[Array, Array, Array]:
-    """(z, dz/du, int z du) of bodies of any forms (arrays of one shape), one
-    :func:`_form_values` call per form present."""
-    u = np.asarray(u, dtype=float)
-    f0 = int(form.flat[0]) if form.size else REST
-    if form.size == 0 or bool(np.all(form == f0)):
-        return _form_values(f0, r1, D, Dt, m, K, Ec, u)
-    z, dz, G = np.empty(u.shape), np.empty(u.shape), np.empty(u.shape)
-    for f in np.unique(form):
-        sel = form == f
-        z[sel], dz[sel], G[sel] = _form_values(int(f), r1[sel], D[sel], Dt[sel], m[sel], K[sel], Ec[sel], u[sel])
-    return z, dz, G
+            inv = 1.0 / sn
+            return r1 + D * (inv * inv), (-2.0 * D) * cd * (inv * inv * inv), r1 * u + D * (umE - cd * inv)
+        inv = 1.0 / (1.0 + cn)
+        return (
+            r1 + D * (1.0 - cn) * inv,
+            (2.0 * D) * (sn * dn) * (inv * inv),
+            r1 * u + D * (2.0 * umE - u + 2.0 * sn * dn * inv),
+        )
 
 
 # -- one body's constants (scalar: a few dozen float operations each) ------------------------
@@ -234,7 +260,8 @@ def _values(
 #: what :func:`_body` returns, in order (the flags and the form as floats)
 _BODY_FIELDS = (
     "I", "sgn", "form", "r1", "D", "Dt", "m", "K", "omega", "u0", "u_lo", "u_hi",
-    "collapse_lo", "collapse_hi", "periodic", "a", "b", "c", "Ec", "y0", "dy0",
+    "collapse_lo", "collapse_hi", "periodic", "ca", "cb", "cc", "Ec", "y0", "dy0",
+    "c_t", "inv2K", "KmE2", "w2inv",
 )  # fmt: skip
 
 
@@ -273,12 +300,14 @@ def _body(I: float, C5sq: float, B1: float, B2: float, sigma1: float, y0: float,
     D = D if math.isfinite(D) else 0.0
     Dt = Dt if math.isfinite(Dt) else 0.0
     K = float(ellipk(m)) if m < 1.0 else math.inf
+    E = float(ellipe(m))
+    inv2K, KmE2 = (0.5 / K, 2.0 * (K - E)) if math.isfinite(K) else (0.0, 0.0)
     u0 = _phase_of(form, r1, D, m, z0, dz0 / omega)
     u_lo, u_hi, c_lo, c_hi = _reachable(form, r1, D, m, K, u0, sgn)
     periodic = form == BOUNDED and m < 1.0 and not c_lo and not c_hi
     return (
         I, sgn, form, r1, D, Dt, m, K, omega, u0, u_lo, u_hi, c_lo, c_hi, periodic,
-        a, b, c, float(ellipe(m)), y0, dy_ds0,
+        a, b, c, E, y0, dy_ds0, I * sgn / (2.0 * omega), inv2K, KmE2, 0.5 / (omega * omega),
     )  # fmt: skip
 
 
