@@ -7,6 +7,8 @@ All functions accept floats or numpy arrays (broadcasting).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -36,26 +38,38 @@ def pole_numerators(params: Params, p_v: float, p_alpha: float) -> tuple[float, 
     return n_north, n_south
 
 
+def _over(n: Float, d: Float) -> Float:
+    """n / d, 0 where n = 0 (whatever d) and +/- inf where only d = 0."""
+    if isinstance(n, float) and isinstance(d, float):
+        if n == 0.0:
+            return 0.0
+        return n / d if d != 0.0 else math.copysign(math.inf, n)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(np.asarray(n) == 0.0, 0.0, n / d)
+
+
 def barrier_W(params: Params, one_plus_x: ArrayLike, one_minus_x: ArrayLike, p_v: float, p_alpha: float) -> Float:
     """W = N(cos u) / sin^2 u, the u-barrier of eq61 (so that C1^2 = p_u^2 + W).
 
     Written as -(p_alpha^2 + k3) + N_north / (2 (1 + x)) + N_south / (2 (1 - x)) with
     x = -cos u, which is exact and regular at a pole whose numerator vanishes. Takes
     1 + x and 1 - x separately so that callers can pass them without cancellation.
+    Floats in, float out (plain float arithmetic); arrays in, array out.
     """
     k3 = params.kappa[2]
     n_north, n_south = pole_numerators(params, p_v, p_alpha)
-    opx = np.asarray(one_plus_x, dtype=float)
-    omx = np.asarray(one_minus_x, dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        north = np.where(n_north == 0.0, 0.0, n_north / (2.0 * opx))
-        south = np.where(n_south == 0.0, 0.0, n_south / (2.0 * omx))
-    out = -(p_alpha**2 + k3) + north + south
-    return out if out.ndim else float(out)
+    opx, omx = _as_float_or_array(one_plus_x), _as_float_or_array(one_minus_x)
+    return -(p_alpha**2 + k3) + _over(n_north, 2.0 * opx) + _over(n_south, 2.0 * omx)
 
 
-def _one_pm_x(u: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def _as_float_or_array(x: ArrayLike) -> Float:
+    return x if isinstance(x, float) else np.asarray(x, dtype=float)
+
+
+def _one_pm_x(u: ArrayLike) -> tuple[Float, Float]:
     """(1 + x, 1 - x) for x = -cos u, without cancellation near the poles."""
+    if isinstance(u, float):
+        return 2.0 * math.sin(0.5 * u) ** 2, 2.0 * math.cos(0.5 * u) ** 2
     u = np.asarray(u, dtype=float)
     return 2.0 * np.sin(0.5 * u) ** 2, 2.0 * np.cos(0.5 * u) ** 2
 
@@ -64,7 +78,7 @@ def translational_energy(params: Params, u: ArrayLike, p_u: ArrayLike, p_v: floa
     """H_tr = (p_u^2 + W(u)) / (2 m R^2) = C1^2 / (2 m R^2) (eq55, eq61, eq63)."""
     opx, omx = _one_pm_x(u)
     w = barrier_W(params, opx, omx, p_v, p_alpha)
-    return (np.asarray(p_u, dtype=float) ** 2 + w) / (2.0 * params.mR2)
+    return (_as_float_or_array(p_u) ** 2 + w) / (2.0 * params.mR2)
 
 
 def internal_energy(
@@ -84,15 +98,18 @@ def internal_energy(
         out = np.full(np.shape(lam), p_alpha**2 / (2.0 * params.I))
         return out if out.ndim else float(out)
     s1, s2, s3 = params.sigma
-    lam = np.asarray(lam, dtype=float)
-    p_lam = np.asarray(p_lam, dtype=float)
     I = params.I
+    if isinstance(lam, float) and isinstance(p_lam, float) and 0.0 < abs(lam) < 300.0:
+        cosh, sinh = math.cosh, math.sinh  # plain floats: no numpy call
+    else:
+        lam, p_lam = np.asarray(lam, dtype=float), np.asarray(p_lam, dtype=float)
+        cosh, sinh = np.cosh, np.sinh
     out = (
-        (p_lam**2 + s1) / (2.0 * I * np.cosh(2.0 * lam))
-        + ((p_alpha + p_beta) ** 2 + s2) / (8.0 * I * np.sinh(lam) ** 2)
-        + ((p_alpha - p_beta) ** 2 + s3) / (8.0 * I * np.cosh(lam) ** 2)
+        (p_lam**2 + s1) / (2.0 * I * cosh(2.0 * lam))
+        + ((p_alpha + p_beta) ** 2 + s2) / (8.0 * I * sinh(lam) ** 2)
+        + ((p_alpha - p_beta) ** 2 + s3) / (8.0 * I * cosh(lam) ** 2)
     )
-    return out if out.ndim else float(out)
+    return out if isinstance(out, float) or out.ndim else float(out)
 
 
 def hamiltonian(params: Params, state: State, model: str = "incompressible") -> float:

@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .chebyshev import antiderivative_matrix, basis, coefficient_matrix, lobatto
-from .jacobi import UNSUPPORTED, JacobiForms
+from .jacobi import MIXED, UNSUPPORTED, JacobiForms
 
 __all__ = ["DEGREE", "TAIL", "ExactInternal"]
 
@@ -80,7 +80,7 @@ class ExactInternal:
         arrays (N,) of per-body windows) can be evaluated. Raises ValueError if a body has
         no Jacobi form or if its window reaches a collapse (see JacobiForms.time_bounds)."""
         n = forms.form.size
-        if np.any(forms.form == UNSUPPORTED):
+        if forms.single == UNSUPPORTED or (forms.single == MIXED and np.any(forms.form == UNSUPPORTED)):
             raise ValueError("the internal motion has no Jacobi form (C5^2 = 0 or a triple root of P)")
         p_alpha, p_beta = _per_body(p_alpha, n), _per_body(p_beta, n)
         t_min = np.minimum(_per_body(t_min, n), 0.0)
@@ -92,7 +92,7 @@ class ExactInternal:
         per = forms.periodic
         any_per = bool(per.any())
         period = forms.period_t if any_per else np.full(n, np.inf)
-        step = np.minimum(MAX_PHASE_STEP, np.where(np.isfinite(forms.K), 0.25 * forms.K, MAX_PHASE_STEP))
+        step = np.minimum(MAX_PHASE_STEP, 0.25 * forms.K)  # (MAX_PHASE_STEP where K is infinite)
         # pieces: (body, u_a, u_b) with the exact (y, dy/ds, t) at both ends
         parts: list[_Ends] = []
         if any_per:  # periodic bodies: equal phase steps over one period from u0
@@ -151,17 +151,15 @@ class ExactInternal:
         coef = coef[:, order]  # (4, P, DEGREE + 2)
         count = np.bincount(body, minlength=n)
         first = np.cumsum(count) - count
-        # angle offsets: each piece starts at the angle gained since t = 0 (a break point)
-        inc = coef[2:].sum(axis=2)  # (2, P): the antiderivative at x = +1, the piece's gain
-        cum = np.cumsum(inc, axis=1) - inc
-        before_zero = tb <= 0.0
-        for i in range(2):
-            at_zero = np.bincount(body, weights=np.where(before_zero, inc[i], 0.0), minlength=n)
-            coef[2 + i, :, 0] += cum[i] - cum[i][first][body] - at_zero[body]
+        # angle offsets: each piece starts at the angle gained since t = 0, a break point:
+        # the start of each body's first piece with t_a >= 0 (or the end of its last)
+        gain = np.zeros((2, body.size + 1))
+        np.cumsum(coef[2:].sum(axis=2), axis=1, out=gain[:, 1:])  # a piece gains its series at x = +1
+        at_zero = np.searchsorted(key, np.arange(n) - 0.5 * t_start / span)
+        coef[2:, :, 0] += gain[:, :-1] - gain[:, at_zero[body]]
         increment = np.zeros((n, 2))
         if any_per:
-            for i in range(2):
-                increment[:, i] = np.where(per, np.bincount(body, weights=inc[i], minlength=n), 0.0)
+            increment[per] = (gain[:, first + count] - gain[:, first]).T[per]
         return cls(
             forms=forms, p_alpha=p_alpha, p_beta=p_beta, t_start=t_start, t_stop=t_stop,
             piece_body=body, piece_ta=ta, piece_tb=tb, coef=np.ascontiguousarray(coef.transpose(1, 0, 2)),
@@ -246,6 +244,8 @@ class _Ends(NamedTuple):
 
 def _per_body(x: ArrayLike, n: int) -> Array:
     """A float or an (N,) array as a fresh (N,) float array."""
+    if isinstance(x, float | int):
+        return np.full(n, float(x))
     return np.array(np.broadcast_to(np.asarray(x, dtype=float), (n,)))
 
 
@@ -270,9 +270,10 @@ def _march(
     from the evaluation that finds where the window ends."""
     out: list[tuple[Array, ...]] = []
     start = (forms.u0[bodies], forms.y0[bodies], forms.dy0[bodies], np.zeros(bodies.size))
-    n_chunk = 48
-    j = np.arange(1, n_chunk + 1)[None, :]
-    for _ in range(400):
+    n_chunk = 16  # candidates per round, growing to 256: few for a short window, few rounds for a long one
+    total = 0
+    while True:
+        j = np.arange(1, n_chunk + 1)[None, :]
         s_b = sing[bodies][:, None]
         h = step[bodies][:, None]
         u_s = start[0][:, None]
@@ -299,10 +300,14 @@ def _march(
         if hit.all():
             break
         rows = np.arange(bodies.size)[~hit]
+        total += n_chunk
+        if total > MAX_PIECES:
+            raise ValueError(
+                f"the time window is too long for the internal motion's phase (over {MAX_PIECES:,} pieces)"
+            )
         start = tuple(x[rows, -1] for x in ends)
         bodies = bodies[~hit]
-    else:
-        raise ValueError("the time window is too long for the internal motion's phase (over 19,000 pieces)")
+        n_chunk = min(4 * n_chunk, 256)
     if len(out) == 1:
         return _Ends(*out[0])
     return _Ends(*(np.concatenate(col) for col in zip(*out, strict=True)))
