@@ -97,7 +97,7 @@ class JacobiForms:
     ) -> JacobiForms:
         """From eq68's constants, y0 = cosh 2 lam0 and dy/ds at t = 0 (= sinh 2 lam0 p_lam0),
         floats or arrays (N,). Each body's roots, form and phases are a few dozen scalar
-        operations (:func:`_body`); G0 = int z du at u0 is one vectorised evaluation."""
+        operations (:func:`_body`)."""
         args = (I, C5sq, B1, B2, sigma1, y0, dy_ds0)
         if all(isinstance(x, float | int) for x in args):
             rows = [_body(*(float(x) for x in args))]  # type: ignore[arg-type]
@@ -110,10 +110,7 @@ class JacobiForms:
         flags = {k: f.pop(k).astype(bool) for k in ("collapse_lo", "collapse_hi", "periodic")}
         forms_present = set(form.tolist())
         single = forms_present.pop() if len(forms_present) == 1 else MIXED
-        fo = cls(form=form, G0=np.zeros(form.size), single=single, **flags, **f)  # type: ignore[arg-type]
-        G0 = fo.z(np.arange(form.size), fo.u0)[2]
-        object.__setattr__(fo, "G0", np.where(form == UNSUPPORTED, 0.0, G0))
-        return fo
+        return cls(form=form, single=single, **flags, **f)  # type: ignore[arg-type]
 
     # -- the closed forms ---------------------------------------------------------------
     def subset(self, sel: IntArray) -> JacobiForms:
@@ -261,7 +258,7 @@ def _form_values(
 _BODY_FIELDS = (
     "I", "sgn", "form", "r1", "D", "Dt", "m", "K", "omega", "u0", "u_lo", "u_hi",
     "collapse_lo", "collapse_hi", "periodic", "ca", "cb", "cc", "Ec", "y0", "dy0",
-    "c_t", "inv2K", "KmE2", "w2inv",
+    "c_t", "inv2K", "KmE2", "w2inv", "G0",
 )  # fmt: skip
 
 
@@ -305,9 +302,10 @@ def _body(I: float, C5sq: float, B1: float, B2: float, sigma1: float, y0: float,
     u0 = _phase_of(form, r1, D, m, z0, dz0 / omega)
     u_lo, u_hi, c_lo, c_hi = _reachable(form, r1, D, m, K, u0, sgn)
     periodic = form == BOUNDED and m < 1.0 and not c_lo and not c_hi
+    G0 = 0.0 if form == UNSUPPORTED else float(_form_values(form, r1, D, Dt, m, inv2K, KmE2, u0)[2])  # type: ignore[arg-type]
     return (
         I, sgn, form, r1, D, Dt, m, K, omega, u0, u_lo, u_hi, c_lo, c_hi, periodic,
-        a, b, c, E, y0, dy_ds0, I * sgn / (2.0 * omega), inv2K, KmE2, 0.5 / (omega * omega),
+        a, b, c, E, y0, dy_ds0, I * sgn / (2.0 * omega), inv2K, KmE2, 0.5 / (omega * omega), G0,
     )  # fmt: skip
 
 
