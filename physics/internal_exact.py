@@ -178,6 +178,41 @@ class ExactInternal:
         """
         t = np.asarray(times, dtype=float)
         n = self.first.size
+        periodic = self.forms.periodic
+        if bodies is None and n == 1 and t.ndim == 1:  # one body: its pieces are sorted in time
+            shape: tuple[int, ...] = (1, t.size)
+            inc: tuple[Array, Array] | None = None
+            if periodic[0]:
+                wraps = np.floor(t / self.t_stop[0])
+                tr = t - wraps * self.t_stop[0]
+                inc = (wraps * self.increment[0, 0], wraps * self.increment[0, 1])
+            else:
+                tr = t
+            p = np.minimum(np.maximum(np.searchsorted(self.piece_ta, tr, side="right") - 1, 0), self.piece_ta.size - 1)
+        else:
+            p, tr, inc, shape = self._locate(t, bodies)
+        ta, tb = self.piece_ta[p], self.piece_tb[p]
+        x = (2.0 * tr - (ta + tb)) / (tb - ta)
+        B = basis(x, DEGREE + 2)
+        runs = np.flatnonzero(p[1:] != p[:-1]) + 1
+        if runs.size < 64:  # few runs of equal pieces (e.g. one body, sorted times): small matmuls
+            vals = np.empty((4, p.size))
+            edges = [0, *runs.tolist(), p.size]
+            for lo, hi in pairwise(edges):
+                vals[:, lo:hi] = self.coef[p[lo]] @ B[:, lo:hi]
+        else:
+            vals = (self.coef[p] @ B.T[:, :, None])[:, :, 0].T
+        if inc is not None:
+            vals[2] += inc[0]
+            vals[3] += inc[1]
+        return tuple(vals[i].reshape(shape) for i in range(4))  # type: ignore[return-value]
+
+    def _locate(
+        self, t: Array, bodies: ArrayLike | None
+    ) -> tuple[NDArray[np.intp], Array, tuple[Array, Array] | None, tuple[int, ...]]:
+        """For evaluate: the piece of every sample, its time within the tabulated window,
+        the angle increments of the periods wrapped (periodic bodies) and the output shape."""
+        n = self.first.size
         if bodies is None:  # every body at every time: per-body constants broadcast as (N, 1)
             shape: tuple[int, ...] = (n, t.size)
             b: NDArray[np.intp] | None = None
@@ -194,12 +229,17 @@ class ExactInternal:
                 return arr[b]
 
         periodic = self.forms.periodic
+        inc = None
         if periodic.any():
             period = per_sample(np.where(periodic, self.t_stop, 1.0))
             wraps = np.where(per_sample(periodic), np.floor(tt / period), 0.0)
             tr = tt - wraps * period
+            inc = (
+                (wraps * per_sample(self.increment[:, 0])).ravel(),
+                (wraps * per_sample(self.increment[:, 1])).ravel(),
+            )
         else:
-            wraps, tr = None, tt
+            tr = tt
         start = per_sample(self.t_start)
         span = per_sample(np.maximum(self.t_stop - self.t_start, 1e-300))
         body = np.arange(n, dtype=float)[:, None] if b is None else b
@@ -207,22 +247,7 @@ class ExactInternal:
         p = np.searchsorted(self.key, (body + 0.5 * frac).ravel(), side="right") - 1
         first = per_sample(self.first)
         p = np.minimum(np.maximum(p.reshape(frac.shape), first), first + per_sample(self.count) - 1).ravel()
-        ta, tb = self.piece_ta[p], self.piece_tb[p]
-        tr = tr.ravel()
-        x = (2.0 * tr - (ta + tb)) / (tb - ta)
-        B = basis(x, DEGREE + 2)
-        runs = np.flatnonzero(p[1:] != p[:-1]) + 1
-        if runs.size < 64:  # few runs of equal pieces (e.g. one body, sorted times): small matmuls
-            vals = np.empty((4, p.size))
-            edges = [0, *runs.tolist(), p.size]
-            for lo, hi in pairwise(edges):
-                vals[:, lo:hi] = self.coef[p[lo]] @ B[:, lo:hi]
-        else:
-            vals = (self.coef[p] @ B.T[:, :, None])[:, :, 0].T
-        if wraps is not None:
-            vals[2] += (wraps * per_sample(self.increment[:, 0])).ravel()
-            vals[3] += (wraps * per_sample(self.increment[:, 1])).ravel()
-        return tuple(vals[i].reshape(shape) for i in range(4))  # type: ignore[return-value]
+        return p, tr.ravel(), inc, shape
 
 
 class _Ends(NamedTuple):
@@ -268,12 +293,12 @@ def _march(
     shrinking by GRADING, so that each piece spans a bounded ratio of distances to the
     singularity (and of times, near a pole). The exact state at every break point comes
     from the evaluation that finds where the window ends."""
-    out: list[tuple[Array, ...]] = []
+    out: list[_Ends] = []
     start = (forms.u0[bodies], forms.y0[bodies], forms.dy0[bodies], np.zeros(bodies.size))
     n_chunk = 16  # candidates per round, growing to 256: few for a short window, few rounds for a long one
     total = 0
     while True:
-        j = np.arange(1, n_chunk + 1)[None, :]
+        j = np.arange(1, n_chunk + 1)
         s_b = sing[bodies][:, None]
         h = step[bodies][:, None]
         u_s = start[0][:, None]
@@ -282,34 +307,43 @@ def _march(
         n_uni = np.maximum(np.where(finite, np.floor(dist / h - 1.0), n_chunk + 1), 0.0)
         w_last = np.where(finite, dist - h * n_uni, 1.0)
         cand = np.where(j <= n_uni, u_s + direction * h * j, s_b - direction * w_last * GRADING ** (j - n_uni))
-        bb = np.repeat(bodies, n_chunk)
-        y, dy, t = (x.reshape(cand.shape) for x in forms.state(bb, cand.ravel()))
+        y, dy, t = forms.state(bodies[:, None], cand)
         passed = direction * t >= direction * t_end[bodies][:, None]
-        hit = passed.any(axis=1)
-        last = np.where(hit, passed.argmax(axis=1), n_chunk - 1)
-        keep = (j - 1 <= last[:, None]).ravel()
-        if not np.all(np.isfinite(t.ravel()[keep])):  # (candidates beyond the window's end may be)
+        # the break points of each body: its start, then the candidates up to the first past the end
+        pts = [np.concatenate([s[:, None], x], axis=1) for s, x in zip(start, (cand, y, dy, t), strict=True)]
+        if bodies.size == 1:  # one body: its pieces are slices
+            k = int(passed[0].argmax())
+            hit = passed[0, k : k + 1]
+            n_p = k + 1 if hit[0] else n_chunk
+            lo_pts = [p[0, :n_p] for p in pts]
+            hi_pts = [p[0, 1 : n_p + 1] for p in pts]
+            b_p = np.repeat(bodies, n_p)
+        else:
+            hit = passed.any(axis=1)
+            last = np.where(hit, passed.argmax(axis=1), n_chunk - 1)
+            keep = j[None, :] - 1 <= last[:, None]
+            lo_pts = [p[:, :-1][keep] for p in pts]
+            hi_pts = [p[:, 1:][keep] for p in pts]
+            b_p = np.broadcast_to(bodies[:, None], keep.shape)[keep]
+        if not np.all(np.isfinite(hi_pts[3])):  # (candidates beyond the window's end may not be)
             raise ValueError("the internal motion's time t(u) is not finite inside the window")
-        ends = (cand, y, dy, t)
-        starts = [np.concatenate([s[:, None], x[:, :-1]], axis=1) for s, x in zip(start, ends, strict=True)]
-        ua, ya, dya, ta = (x.ravel()[keep] for x in starts)
-        ub, yb, dyb, tb = (x.ravel()[keep] for x in ends)
         if direction < 0.0:  # pieces run forwards in time
-            ua, ub, ya, yb, dya, dyb, ta, tb = ub, ua, yb, ya, dyb, dya, tb, ta
-        out.append((bb[keep], ua, ub, ya, yb, dya, dyb, ta, tb))
+            lo_pts, hi_pts = hi_pts, lo_pts
+        (ua, ya, dya, ta), (ub, yb, dyb, tb) = lo_pts, hi_pts
+        out.append(_Ends(b_p, ua, ub, ya, yb, dya, dyb, ta, tb))
         if hit.all():
             break
-        rows = np.arange(bodies.size)[~hit]
         total += n_chunk
         if total > MAX_PIECES:
             raise ValueError(
                 f"the time window is too long for the internal motion's phase (over {MAX_PIECES:,} pieces)"
             )
-        start = tuple(x[rows, -1] for x in ends)
-        bodies = bodies[~hit]
+        go_on = ~hit
+        start = tuple(p[go_on, -1] for p in pts)
+        bodies = bodies[go_on]
         n_chunk = min(4 * n_chunk, 256)
     if len(out) == 1:
-        return _Ends(*out[0])
+        return out[0]
     return _Ends(*(np.concatenate(col) for col in zip(*out, strict=True)))
 
 
@@ -409,19 +443,15 @@ def _pieces(forms: JacobiForms, p_alpha: Array, p_beta: Array, e: _Ends) -> tupl
         den = at(forms.I, b) * sh2sq
         np.divide(y * pa + pb, den, out=vals[2])
         np.divide(pa + y * pb, den, out=vals[3])
-    c = vals @ coefficient_matrix(d).T  # (4, P, d + 1), one batched matrix product
-    finite = np.isfinite(c).all(axis=(0, 2))
-    if not finite.all():
-        c = np.where(np.isfinite(c), c, 0.0)
-    size = np.abs(c).max(axis=2)  # (4, P)
-    tail = np.abs(c[:, :, -1]) + np.abs(c[:, :, -2])
-    # angles: their error is the rate's tail times the half-length; compare with the angle scale
-    ah = np.abs(half)
-    ratio = np.maximum(
-        (tail[:2] / np.maximum(size[:2], 1e-300)).max(axis=0),
-        (tail[2:] * ah / np.maximum(size[2:] * ah, 1.0)).max(axis=0),
-    )
-    ratio = np.where(finite, ratio, np.inf)
+        c = vals @ coefficient_matrix(d).T  # (4, P, d + 1), one batched matrix product
+        # tail ratio: the last two coefficients against the series' size, for the angles
+        # (whose error is the rate's tail times the half-length) against the angle, at
+        # least 1 rad; a non-finite series gives NaN or inf, which is never accepted
+        ac = np.abs(c)
+        floor = np.empty((4, P))
+        floor[:2] = 1e-300
+        floor[2:] = 1.0 / np.abs(half)
+        ratio = ((ac[:, :, -1] + ac[:, :, -2]) / np.maximum(ac.max(axis=2), floor)).max(axis=0)
     out = np.zeros((4, P, d + 2))
     out[:2, :, : d + 1] = c[:2]
     out[2:] = (c[2:] @ antiderivative_matrix(d).T) * half[None, :, None]
