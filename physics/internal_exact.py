@@ -80,14 +80,14 @@ class ExactInternal:
         arrays (N,) of per-body windows) can be evaluated. Raises ValueError if a body has
         no Jacobi form or if its window reaches a collapse (see JacobiForms.time_bounds)."""
         n = forms.form.size
-        if forms.single == UNSUPPORTED or (forms.single == MIXED and np.any(forms.form == UNSUPPORTED)):
+        if forms.single == UNSUPPORTED or (forms.single == MIXED and (forms.form == UNSUPPORTED).any()):
             raise ValueError("the internal motion has no Jacobi form (C5^2 = 0 or a triple root of P)")
         p_alpha, p_beta = _per_body(p_alpha, n), _per_body(p_beta, n)
         t_min = np.minimum(_per_body(t_min, n), 0.0)
         t_max = np.maximum(_per_body(t_max, n), 0.0)
-        if np.any(forms.collapse_lo | forms.collapse_hi):
+        if (forms.collapse_lo | forms.collapse_hi).any():
             t_lo, t_hi = forms.time_bounds()
-            if np.any(t_min <= t_lo) or np.any(t_max >= t_hi):
+            if (t_min <= t_lo).any() or (t_max >= t_hi).any():
                 raise ValueError("the time window reaches a collapse of the body into lambda = 0")
         per = forms.periodic
         any_per = bool(per.any())
@@ -112,7 +112,7 @@ class ExactInternal:
             (1.0, t_max, forms.u_hi, forward),
             (-1.0, t_min, forms.u_lo, ~per & (t_min != 0.0)),
         ):
-            todo = np.flatnonzero(todo_mask)
+            todo = todo_mask.nonzero()[0]
             if todo.size:
                 parts.append(_march(forms, todo, direction, t_end, sing, step))
         e = parts[0] if len(parts) == 1 else _Ends(*(np.concatenate(col) for col in zip(*parts, strict=True)))
@@ -146,16 +146,16 @@ class ExactInternal:
         t_stop = np.where(per, period, t_max)
         span = np.maximum(t_stop - t_start, 1e-300)
         key = e.b + 0.5 * (e.ta - t_start[e.b]) / span[e.b]
-        order = np.argsort(key, kind="stable")
+        order = key.argsort(kind="stable")
         body, key, ta, tb = e.b[order], key[order], e.ta[order], e.tb[order]
         coef = coef[:, order]  # (4, P, DEGREE + 2)
         count = np.bincount(body, minlength=n)
-        first = np.cumsum(count) - count
+        first = count.cumsum() - count
         # angle offsets: each piece starts at the angle gained since t = 0, a break point:
         # the start of each body's first piece with t_a >= 0 (or the end of its last)
         gain = np.zeros((2, body.size + 1))
-        np.cumsum(coef[2:].sum(axis=2), axis=1, out=gain[:, 1:])  # a piece gains its series at x = +1
-        at_zero = np.searchsorted(key, np.arange(n) - 0.5 * t_start / span)
+        coef[2:].sum(axis=2).cumsum(axis=1, out=gain[:, 1:])  # a piece gains its series at x = +1
+        at_zero = key.searchsorted(np.arange(n) - 0.5 * t_start / span)
         coef[2:, :, 0] += gain[:, :-1] - gain[:, at_zero[body]]
         increment = np.zeros((n, 2))
         if any_per:
@@ -188,13 +188,13 @@ class ExactInternal:
                 inc = (wraps * self.increment[0, 0], wraps * self.increment[0, 1])
             else:
                 tr = t
-            p = np.minimum(np.maximum(np.searchsorted(self.piece_ta, tr, side="right") - 1, 0), self.piece_ta.size - 1)
+            p = np.minimum(np.maximum(self.piece_ta.searchsorted(tr, side="right") - 1, 0), self.piece_ta.size - 1)
         else:
             p, tr, inc, shape = self._locate(t, bodies)
         ta, tb = self.piece_ta[p], self.piece_tb[p]
         x = (2.0 * tr - (ta + tb)) / (tb - ta)
         B = basis(x, DEGREE + 2)
-        runs = np.flatnonzero(p[1:] != p[:-1]) + 1
+        runs = (p[1:] != p[:-1]).nonzero()[0] + 1
         if runs.size < 64:  # few runs of equal pieces (e.g. one body, sorted times): small matmuls
             vals = np.empty((4, p.size))
             edges = [0, *runs.tolist(), p.size]
@@ -244,7 +244,7 @@ class ExactInternal:
         span = per_sample(np.maximum(self.t_stop - self.t_start, 1e-300))
         body = np.arange(n, dtype=float)[:, None] if b is None else b
         frac = np.minimum(np.maximum((tr - start) / span, 0.0), 1.0)
-        p = np.searchsorted(self.key, (body + 0.5 * frac).ravel(), side="right") - 1
+        p = self.key.searchsorted((body + 0.5 * frac).ravel(), side="right") - 1
         first = per_sample(self.first)
         p = np.minimum(np.maximum(p.reshape(frac.shape), first), first + per_sample(self.count) - 1).ravel()
         return p, tr.ravel(), inc, shape
@@ -317,7 +317,7 @@ def _march(
             n_p = k + 1 if hit[0] else n_chunk
             lo_pts = [p[0, :n_p] for p in pts]
             hi_pts = [p[0, 1 : n_p + 1] for p in pts]
-            b_p = np.repeat(bodies, n_p)
+            b_p = bodies.repeat(n_p)
         else:
             hit = passed.any(axis=1)
             last = np.where(hit, passed.argmax(axis=1), n_chunk - 1)
@@ -325,7 +325,7 @@ def _march(
             lo_pts = [p[:, :-1][keep] for p in pts]
             hi_pts = [p[:, 1:][keep] for p in pts]
             b_p = np.broadcast_to(bodies[:, None], keep.shape)[keep]
-        if not np.all(np.isfinite(hi_pts[3])):  # (candidates beyond the window's end may not be)
+        if not np.isfinite(hi_pts[3]).all():  # (candidates beyond the window's end may not be)
             raise ValueError("the internal motion's time t(u) is not finite inside the window")
         if direction < 0.0:  # pieces run forwards in time
             lo_pts, hi_pts = hi_pts, lo_pts

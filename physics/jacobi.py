@@ -180,7 +180,7 @@ class JacobiForms:
     # -- where the motion may go --------------------------------------------------------
     def time_bounds(self) -> tuple[Array, Array]:
         """(t_lo, t_hi): the collapse times before and after t = 0 (or -/+ inf)."""
-        if not np.any(self.collapse_lo | self.collapse_hi):
+        if not (self.collapse_lo | self.collapse_hi).any():
             return np.full(self.form.size, -np.inf), np.full(self.form.size, np.inf)
         b = np.arange(self.form.size)
         with np.errstate(invalid="ignore"):

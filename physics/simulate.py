@@ -46,9 +46,11 @@ def check_times(times: ArrayLike) -> Array:
         raise ValueError("times must be a 1-D array of real numbers") from None
     if t.ndim != 1 or t.size == 0:
         raise ValueError(f"times must be a non-empty 1-D array, got shape {t.shape}")
-    if not np.all(np.isfinite(t)):
-        raise ValueError("times must all be finite (no NaN or inf)")
-    if t.size > 1 and not np.all(np.diff(t) > 0.0):
+    # strictly increasing between finite ends implies finite throughout (NaN fails the order)
+    increasing = t.size == 1 or bool((t[1:] > t[:-1]).all())
+    if not (increasing and math.isfinite(t[0]) and math.isfinite(t[-1])):
+        if not np.all(np.isfinite(t)):
+            raise ValueError("times must all be finite (no NaN or inf)")
         raise ValueError("times must be strictly increasing")
     return t
 

@@ -280,7 +280,7 @@ class TranslationalMotion:
         with np.errstate(divide="ignore", invalid="ignore"):
             direct = self.params.mR2 * xd / sin_u
         near = sin_u <= 1e-7
-        if not np.any(near):
+        if not near.any():
             return direct
         w = barrier_W(self.params, opx, omx, self.p_v, self.p_alpha)
         C1sq = self.A3 - self.p_alpha**2 - self.params.kappa[2]
