@@ -247,27 +247,31 @@ class TranslationalMotion:
 
     def _angles(self, t: Array, th: Array, sin_th: Array, cos_th: Array) -> tuple[Array, Array]:
         s, n = self.south, self.north
+        scale = 1.0 / (2.0 * self.params.mR2 * self.omega)
+        rate_a = -self.p_alpha / self.params.mR2
         if s.kind == "circ" and n.kind == "circ":
             # elementary_F at psi = theta + pi/2 (south), theta - pi/2 (north), whose sin and
-            # cos are +cos, -sin and -cos, +sin of theta (the constants pi/2 cancel below)
-            th0 = np.asarray(self.theta0)
-            s0, c0 = np.sin(th0), np.cos(th0)
-            fs = s.coef * (
-                th
-                - th0
-                - 2.0 * (np.arctan2(s.rho * cos_th, 1.0 - s.rho * sin_th) - np.arctan2(s.rho * c0, 1.0 - s.rho * s0))
+            # cos are +cos, -sin and -cos, +sin of theta (the constants pi/2 cancel); the
+            # terms linear in theta = omega t + theta0 are gathered into the coefficients of t
+            th0 = self.theta0
+            sin, cos, atan2 = (
+                (math.sin, math.cos, math.atan2) if isinstance(th0, float) else (np.sin, np.cos, np.arctan2)
             )
-            fn = n.coef * (
-                th
-                - th0
-                - 2.0 * (np.arctan2(-n.rho * cos_th, 1.0 + n.rho * sin_th) - np.arctan2(-n.rho * c0, 1.0 + n.rho * s0))
-            )
-        else:
-            th0 = np.asarray(self.theta0)
-            fs = s.F(th) - s.F(th0)
-            fn = n.F(th) - n.F(th0)
-        scale = 1.0 / (2.0 * self.params.mR2 * self.omega)
-        return self.v0 + scale * (fs + fn), -self.p_alpha * t / self.params.mR2 + scale * (fn - fs)
+            s0, c0 = sin(th0), cos(th0)
+            ks, kn = 2.0 * scale * s.coef, 2.0 * scale * n.coef
+            at_s = np.arctan2(s.rho * cos_th, 1.0 - s.rho * sin_th)
+            at_n = np.arctan2(-n.rho * cos_th, 1.0 + n.rho * sin_th)
+            at_s0, at_n0 = atan2(s.rho * c0, 1.0 - s.rho * s0), atan2(-n.rho * c0, 1.0 + n.rho * s0)
+            # F_s(th) - F_s(th0) = coef_s (th - th0 - 2 (at_s - at_s0)), likewise north
+            v_t = 0.5 * (ks + kn) * self.omega  # d/dt of scale (coef_s + coef_n) theta
+            a_t = rate_a + 0.5 * (kn - ks) * self.omega
+            v = (self.v0 + ks * at_s0 + kn * at_n0) + v_t * t - ks * at_s - kn * at_n
+            alpha = (kn * at_n0 - ks * at_s0) + a_t * t - kn * at_n + ks * at_s
+            return v, alpha
+        th0 = np.asarray(self.theta0)
+        fs = s.F(th) - s.F(th0)
+        fn = n.F(th) - n.F(th0)
+        return self.v0 + scale * (fs + fn), rate_a * t + scale * (fn - fs)
 
     def angles(self, t: ArrayLike) -> tuple[Array, Array]:
         """(v(t), alpha_tr(t)): eq71 and the translational part of eq72, alpha_tr(0) = 0."""
@@ -276,12 +280,12 @@ class TranslationalMotion:
         return self._angles(t, th, np.sin(th), np.cos(th))
 
     def _p_u(self, cos_th: Array, opx: Array, omx: Array, sin_u: Array) -> Array:
-        xd = self.A * self.omega * cos_th
         with np.errstate(divide="ignore", invalid="ignore"):
-            direct = self.params.mR2 * xd / sin_u
+            direct = (self.params.mR2 * self.A * self.omega) * cos_th / sin_u  # m R^2 (dx/dt) / sin u
         near = sin_u <= 1e-7
         if not near.any():
             return direct
+        xd = self.A * self.omega * cos_th
         w = barrier_W(self.params, opx, omx, self.p_v, self.p_alpha)
         C1sq = self.A3 - self.p_alpha**2 - self.params.kappa[2]
         limit = np.sign(xd) * np.sqrt(np.maximum(C1sq - np.asarray(w), 0.0))
