@@ -118,13 +118,15 @@ class ExactInternal:
         e = parts[0] if len(parts) == 1 else _Ends(*(np.concatenate(col) for col in zip(*parts, strict=True)))
         # Chebyshev series on each piece; halve the pieces whose tails are too large
         done: list[tuple[_Ends, Array]] = []
-        parent = np.full(e.b.size, np.inf)  # tail ratio of the piece each one was split from
+        parent: Array | None = None  # tail ratio of the piece each one was split from
         for _ in range(60):
             coef, ratio = _pieces(forms, p_alpha, p_beta, e)
             # accept a piece that meets TAIL, or that is nearly resolved and whose halving no
             # longer helps (the tail is then the rounding noise of the node values, e.g. next
             # to a collapse where y - 1 loses digits)
-            ok = (ratio <= TAIL) | ((ratio <= NOISE) & (ratio >= 0.25 * parent))
+            ok = ratio <= TAIL
+            if parent is not None:
+                ok |= (ratio <= NOISE) & (ratio >= 0.25 * parent)
             if ok.all():
                 done.append((e, coef))
                 break
@@ -142,27 +144,29 @@ class ExactInternal:
             e = _Ends(*(np.concatenate(col) for col in zip(*(d[0] for d in done), strict=True)))
             coef = np.concatenate([d[1] for d in done], axis=1)
         # order the pieces by body, then time
-        t_start = np.where(per, 0.0, t_min)
-        t_stop = np.where(per, period, t_max)
+        t_start, t_stop = (np.where(per, 0.0, t_min), np.where(per, period, t_max)) if any_per else (t_min, t_max)
         span = np.maximum(t_stop - t_start, 1e-300)
         key = e.b + 0.5 * (e.ta - t_start[e.b]) / span[e.b]
-        order = key.argsort(kind="stable")
-        body, key, ta, tb = e.b[order], key[order], e.ta[order], e.tb[order]
-        coef = coef[:, order]  # (4, P, DEGREE + 2)
+        coef = coef.transpose(1, 0, 2)  # (P, 4, DEGREE + 2)
+        body, ta, tb = e.b, e.ta, e.tb
+        if key.size > 1 and not (key[1:] >= key[:-1]).all():
+            order = key.argsort(kind="stable")
+            body, key, ta, tb, coef = body[order], key[order], ta[order], tb[order], coef[order]
+        coef = np.ascontiguousarray(coef)
         count = np.bincount(body, minlength=n)
         first = count.cumsum() - count
         # angle offsets: each piece starts at the angle gained since t = 0, a break point:
         # the start of each body's first piece with t_a >= 0 (or the end of its last)
-        gain = np.zeros((2, body.size + 1))
-        coef[2:].sum(axis=2).cumsum(axis=1, out=gain[:, 1:])  # a piece gains its series at x = +1
+        gain = np.zeros((body.size + 1, 2))
+        coef[:, 2:].sum(axis=2).cumsum(axis=0, out=gain[1:])  # a piece gains its series at x = +1
         at_zero = key.searchsorted(np.arange(n) - 0.5 * t_start / span)
-        coef[2:, :, 0] += gain[:, :-1] - gain[:, at_zero[body]]
+        coef[:, 2:, 0] += gain[:-1] - gain[at_zero[body]]
         increment = np.zeros((n, 2))
         if any_per:
-            increment[per] = (gain[:, first + count] - gain[:, first]).T[per]
+            increment[per] = (gain[first + count] - gain[first])[per]
         return cls(
             forms=forms, p_alpha=p_alpha, p_beta=p_beta, t_start=t_start, t_stop=t_stop,
-            piece_body=body, piece_ta=ta, piece_tb=tb, coef=np.ascontiguousarray(coef.transpose(1, 0, 2)),
+            piece_body=body, piece_ta=ta, piece_tb=tb, coef=coef,
             key=key, first=first, count=count, increment=increment,
         )  # fmt: skip
 
@@ -422,7 +426,7 @@ def _pieces(forms: JacobiForms, p_alpha: Array, p_beta: Array, e: _Ends) -> tupl
     k1 = (at(forms.sgn, e.b) / at(forms.c_t, e.b)) * (2.0 * half)  # 2 omega / I = sgn / c_t
     k2 = -(k1 * k1) / om
     ra, rb = 1.0 / e.ya, 1.0 / e.yb
-    cols = np.array([e.ua, k1 * ra, k2 * e.dya * ra**3, e.ub, k1 * rb, k2 * e.dyb * rb**3])
+    cols = np.array([e.ua, k1 * ra, k2 * e.dya * (ra * ra * ra), e.ub, k1 * rb, k2 * e.dyb * (rb * rb * rb)])
     lo = np.minimum(e.ua, e.ub)[:, None]
     hi = np.maximum(e.ua, e.ub)[:, None]
     guess = np.minimum(np.maximum(cols.T @ _hermite(d), lo), hi)

@@ -235,7 +235,7 @@ def _form_values(
     if form == REST or form == UNSUPPORTED:
         return r1 + 0.0 * u, 0.0 * u, r1 * u
     sn, cn, dn, _ = ellipj(u, m)
-    k = np.round(u * inv2K)
+    k = np.rint(u * inv2K)
     with np.errstate(divide="ignore", invalid="ignore"):
         umE = k * KmE2 + ((1.0 - 2.0 * (k % 2.0)) * m) * (sn * sn * sn) * (elliprd(cn * cn, dn * dn, 1.0) / 3.0)
         if form == BOUNDED:
