@@ -85,7 +85,7 @@ def simulate(
             f"lam must be > 0 for the incompressible model (eq55 is singular at lam = 0), got {state.lam!r}"
         )
     e_tr = translational_energy(params, state.u, state.p_u, state.p_v, state.p_alpha)
-    if not np.isfinite(e_tr):
+    if not math.isfinite(e_tr):
         raise ValueError(
             "the state sits at a pole (sin u = 0) with an infinite barrier: the numerator "
             "N(cos u) of eq55 must vanish there"
@@ -132,8 +132,7 @@ def simulate(
         if c_lo > t_lo:
             t_lo, kind_lo, reason_lo = c_lo, "collapse", collapse
 
-    inside = (t > t_lo) & (t < t_hi)
-    ts = t[inside]
+    ts = t if t_lo < t[0] and t[-1] < t_hi else t[(t > t_lo) & (t < t_hi)]
     traj = _evaluate(params, state, ts, model, tm, im, exact, rtol)
     if len(traj) < ts.size:  # the integration stopped short: lambda came within LAMBDA_STOP of 0
         dropped = ts[~np.isin(ts, traj.t)]
@@ -173,10 +172,8 @@ def _evaluate(
 ) -> Trajectory:
     n = ts.size
     u, v, alpha_tr, p_u = tm.evaluate(ts)
-    const = np.ones(n)
     if im is None:
-        lam = beta = p_lam = np.zeros(n)
-        p_beta = np.zeros(n)
+        lam = beta = p_lam = p_beta = np.zeros(n)
         alpha = state.alpha + alpha_tr + state.p_alpha * ts / params.I
         method = "exact: closed form (eq69-eq72, eq76)"
     elif exact is not None:
@@ -190,7 +187,7 @@ def _evaluate(
             lam = p_lam = alpha_int = beta_int = np.zeros(0)
         alpha = state.alpha + alpha_tr + alpha_int
         beta = state.beta + beta_int
-        p_beta = state.p_beta * const
+        p_beta = np.full(n, state.p_beta)
         method = "exact: closed form translation (eq69-eq72) + Jacobi elliptic internal motion (eq70, eq72, eq73)"
     else:
         lam, p_lam, alpha_int, beta_int = im.evaluate(ts, rtol=rtol, atol=rtol)
@@ -200,10 +197,9 @@ def _evaluate(
             sl = slice(keep.min(), keep.max() + 1) if keep.size else slice(0, 0)
             ts, u, v, alpha_tr, p_u = ts[sl], u[sl], v[sl], alpha_tr[sl], p_u[sl]
             lam, p_lam, alpha_int, beta_int = lam[sl], p_lam[sl], alpha_int[sl], beta_int[sl]
-            const = const[sl]
         alpha = state.alpha + alpha_tr + alpha_int
         beta = state.beta + beta_int
-        p_beta = state.p_beta * const
+        p_beta = np.full(ts.size, state.p_beta)
         method = f"numerical: closed form translation (eq69-eq72) + DOP853 internal motion (rtol={rtol:g})"
     return Trajectory(
         t=ts,
@@ -213,8 +209,8 @@ def _evaluate(
         beta=beta,
         lam=lam,
         p_u=p_u,
-        p_v=state.p_v * const,
-        p_alpha=state.p_alpha * const,
+        p_v=np.full(ts.size, state.p_v),
+        p_alpha=np.full(ts.size, state.p_alpha),
         p_beta=p_beta,
         p_lam=p_lam,
         params=params,
