@@ -183,26 +183,15 @@ class ExactInternal:
         t = np.asarray(times, dtype=float)
         n = self.first.size
         periodic = self.forms.periodic
-        if bodies is None and n == 1 and t.ndim == 1:  # one body: its pieces are sorted in time
-            shape: tuple[int, ...] = (1, t.size)
-            inc: tuple[Array, Array] | None = None
-            if periodic[0]:
-                wraps = np.floor(t / self.t_stop[0])
-                tr = t - wraps * self.t_stop[0]
-                inc = (wraps * self.increment[0, 0], wraps * self.increment[0, 1])
-            else:
-                tr = t
-            p = np.minimum(np.maximum(self.piece_ta.searchsorted(tr, side="right") - 1, 0), self.piece_ta.size - 1)
-        else:
-            p, tr, inc, shape = self._locate(t, bodies)
+        if bodies is None and n == 1 and t.ndim == 1 and not periodic[0] and (t[1:] >= t[:-1]).all():
+            return self._evaluate_sorted(t)
+        p, tr, inc, shape = self._locate(t, bodies)
         ta, tb = self.piece_ta[p], self.piece_tb[p]
-        x = (2.0 * tr - (ta + tb)) / (tb - ta)
-        B = basis(x, DEGREE + 2)
+        B = basis((2.0 * tr - (ta + tb)) / (tb - ta), DEGREE + 2)
         runs = (p[1:] != p[:-1]).nonzero()[0] + 1
-        if runs.size < 64:  # few runs of equal pieces (e.g. one body, sorted times): small matmuls
+        if runs.size < 64:  # few runs of equal pieces (e.g. sorted times): small matmuls
             vals = np.empty((4, p.size))
-            edges = [0, *runs.tolist(), p.size]
-            for lo, hi in pairwise(edges):
+            for lo, hi in pairwise([0, *runs.tolist(), p.size]):
                 vals[:, lo:hi] = self.coef[p[lo]] @ B[:, lo:hi]
         else:
             vals = (self.coef[p] @ B.T[:, :, None])[:, :, 0].T
@@ -210,6 +199,23 @@ class ExactInternal:
             vals[2] += inc[0]
             vals[3] += inc[1]
         return tuple(vals[i].reshape(shape) for i in range(4))  # type: ignore[return-value]
+
+    def _evaluate_sorted(self, t: Array) -> tuple[Array, Array, Array, Array]:
+        """evaluate for one non-periodic body at increasing times: its pieces (sorted in
+        time) cut the samples into runs, each mapped onto [-1, 1] and summed on its own."""
+        ta, tb = self.piece_ta, self.piece_tb
+        edges = [0, *t.searchsorted(ta[1:]).tolist(), t.size]  # samples before ta[0] or after tb[-1] extrapolate
+        scale, shift = (2.0 / (tb - ta)).tolist(), ((ta + tb) / (tb - ta)).tolist()
+        x = np.empty(t.size)
+        for k, (lo, hi) in enumerate(pairwise(edges)):
+            np.multiply(t[lo:hi], scale[k], out=x[lo:hi])
+            x[lo:hi] -= shift[k]
+        B = basis(x, DEGREE + 2)
+        vals = np.empty((4, t.size))
+        for k, (lo, hi) in enumerate(pairwise(edges)):
+            if hi > lo:
+                vals[:, lo:hi] = self.coef[k] @ B[:, lo:hi]
+        return tuple(vals[i].reshape(1, t.size) for i in range(4))  # type: ignore[return-value]
 
     def _locate(
         self, t: Array, bodies: ArrayLike | None

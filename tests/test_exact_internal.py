@@ -256,6 +256,21 @@ def test_cost_follows_samples_not_horizon() -> None:
         assert np.max(np.abs(e - im.C5sq / (2 * params.I))) < 1e-9 * max(1.0, abs(im.C5sq))
 
 
+def test_sorted_and_unsorted_evaluation_agree() -> None:
+    """One body at increasing times takes the run-by-run path of ExactInternal.evaluate; the
+    same times shuffled take the general one (piece located per sample). Both sum the same
+    series; they differ only by the rounding of the mapped abscissa (a few ulp) times the
+    series' slope, hence 1e-13 of the value's scale."""
+    fo, _ = forms_of(GEN, 0.5, 0.2, 0.6, -0.3)
+    sol = ExactInternal.solve(fo, 0.6, -0.3, -8.0, 12.0)
+    t = np.linspace(-8.0, 12.0, 3001)
+    perm = np.random.default_rng(3).permutation(t.size)
+    fast = sol.evaluate(t)
+    slow = sol.evaluate(t[perm])
+    for a, b in zip(fast, slow, strict=True):
+        assert np.max(np.abs(a[0][perm] - b[0])) < 1e-13 * max(1.0, float(np.max(np.abs(a))))
+
+
 def test_batch_equals_single_calls() -> None:
     rng = np.random.default_rng(7)
     base = ph.State(u=1.1, v=0.3, alpha=0.2, p_u=0.4, p_v=0.25, p_alpha=0.6, beta=0.1, lam=0.5, p_beta=-0.3, p_lam=0.2)
