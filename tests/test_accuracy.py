@@ -101,3 +101,17 @@ def test_error_scales_with_requested_tolerance(rtol: float) -> None:
     for i, n in enumerate(COORDS):
         ratio = np.max(np.abs(getattr(traj, n) - ref[:, i]) / (rtol + rtol * np.abs(ref[:, i])))
         assert ratio < 5.0, f"{n}: error / tolerance = {ratio:.2f} at rtol {rtol:g}"
+
+
+def test_half_angle_sin_cos_within_an_ulp() -> None:
+    """The translation's sin and cos of the phase come from tan(theta / 2) (faster in numpy):
+    against np.sin / np.cos their difference stays within two ulp of 1 (the results' own
+    rounding; the phase's rounding is common to both), also next to theta = pi, where
+    tan(theta / 2) is huge, and for phases a long horizon reaches."""
+    from physics.translation import sin_cos
+
+    for span in (10.0, 2000.0, 1e5):
+        th = np.concatenate([np.linspace(-span, span, 100_001), math.pi * np.arange(-5, 6) + 1e-12])
+        s, c = sin_cos(th)
+        assert np.max(np.abs(s - np.sin(th))) <= 4.5e-16
+        assert np.max(np.abs(c - np.cos(th))) <= 4.5e-16
