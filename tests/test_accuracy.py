@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 import physics as ph
 from physics.reference import integrate_eq56
-from physics.translation import TranslationalMotion
+from physics.translation import TranslationalMotion, sin_cos
 
 from .helpers import COORDS, GENERIC_PARAMS, GENERIC_STATE, GYRO_COORDS, PROMISED
 
@@ -108,8 +108,6 @@ def test_half_angle_sin_cos_within_an_ulp() -> None:
     against np.sin / np.cos their difference stays within two ulp of 1 (the results' own
     rounding; the phase's rounding is common to both), also next to theta = pi, where
     tan(theta / 2) is huge, and for phases a long horizon reaches."""
-    from physics.translation import sin_cos
-
     for span in (10.0, 2000.0, 1e5):
         th = np.concatenate([np.linspace(-span, span, 100_001), math.pi * np.arange(-5, 6) + 1e-12])
         s, c = sin_cos(th)
