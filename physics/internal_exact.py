@@ -83,8 +83,8 @@ class ExactInternal:
         if forms.single == UNSUPPORTED or (forms.single == MIXED and (forms.form == UNSUPPORTED).any()):
             raise ValueError("the internal motion has no Jacobi form (C5^2 = 0 or a triple root of P)")
         p_alpha, p_beta = _per_body(p_alpha, n), _per_body(p_beta, n)
-        t_min = np.minimum(_per_body(t_min, n), 0.0)
-        t_max = np.maximum(_per_body(t_max, n), 0.0)
+        t_min = np.full(n, min(t_min, 0.0)) if isinstance(t_min, float | int) else np.minimum(_per_body(t_min, n), 0.0)
+        t_max = np.full(n, max(t_max, 0.0)) if isinstance(t_max, float | int) else np.maximum(_per_body(t_max, n), 0.0)
         if (forms.collapse_lo | forms.collapse_hi).any():
             t_lo, t_hi = forms.time_bounds()
             if (t_min <= t_lo).any() or (t_max >= t_hi).any():
@@ -107,12 +107,14 @@ class ExactInternal:
             parts.append(_Ends(bb, ua, ub, y[:k], y[k:], dy[:k], dy[k:], t[:k], t[k:]))
         # the others: march from u0 until the window's end is passed (forward at least one
         # piece, so that a window [0, 0] has one too)
-        forward = ~per & ((t_max != 0.0) | (t_min == 0.0))
-        for direction, t_end, sing, todo_mask in (
-            (1.0, t_max, forms.u_hi, forward),
-            (-1.0, t_min, forms.u_lo, ~per & (t_min != 0.0)),
-        ):
-            todo = todo_mask.nonzero()[0]
+        if n == 1:  # (the masks below, for one body)
+            marched = not per[0]
+            todo_f = _ONE if marched and (t_max[0] != 0.0 or t_min[0] == 0.0) else _NONE
+            todo_b = _ONE if marched and t_min[0] != 0.0 else _NONE
+        else:
+            todo_f = (~per & ((t_max != 0.0) | (t_min == 0.0))).nonzero()[0]
+            todo_b = (~per & (t_min != 0.0)).nonzero()[0]
+        for direction, t_end, sing, todo in ((1.0, t_max, forms.u_hi, todo_f), (-1.0, t_min, forms.u_lo, todo_b)):
             if todo.size:
                 parts.append(_march(forms, todo, direction, t_end, sing, step))
         e = parts[0] if len(parts) == 1 else _Ends(*(np.concatenate(col) for col in zip(*parts, strict=True)))
@@ -275,6 +277,11 @@ class _Ends(NamedTuple):
 
     def take(self, sel: NDArray[np.bool_]) -> _Ends:
         return _Ends(*(col[sel] for col in self))
+
+
+_ONE, _NONE = np.zeros(1, dtype=np.intp), np.zeros(0, dtype=np.intp)  # body index sets of one body
+_ONE.setflags(write=False)
+_NONE.setflags(write=False)
 
 
 def _per_body(x: ArrayLike, n: int) -> Array:
