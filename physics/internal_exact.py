@@ -383,9 +383,12 @@ def _nodes(
     z2, z3, z4, z5, z6 = forms.derivatives(b, z, dz)
     d = -s
     g1 = G + d * (z + d * (0.5 * dz + d * (z2 / 6.0 + d * (z3 / 24.0 + d * z4 / 120.0))))
-    zd = z + d * (dz + d * (0.5 * z2 + d * (z3 / 6.0 + d * z4 / 24.0)))
-    d = d - (c * (g1 - G0) - t) / (c * zd)  # Newton on the Taylor series
-    z_n = z + d * (dz + d * (0.5 * z2 + d * (z3 / 6.0 + d * (z4 / 24.0 + d * (z5 / 120.0 + d * z6 / 720.0)))))
+    # a Newton step on the Taylor series; its slope needs only ~1e-7 accuracy, as the residual
+    # after Halley is ~1e-11 of the phase scale
+    d = d - (c * (g1 - G0) - t) / (c * (z + d * dz))
+    # the d^6 term of z (~ 7 (d/rho)^6 of z, rho >= 1.5 h the distance to the nearest
+    # singularity) is below 1e-16 for accepted steps; dz needs its d^5 term
+    z_n = z + d * (dz + d * (0.5 * z2 + d * (z3 / 6.0 + d * (z4 / 24.0 + d * z5 / 120.0))))
     dz_n = dz + d * (z2 + d * (0.5 * z3 + d * (z4 / 6.0 + d * (z5 / 24.0 + d * z6 / 120.0))))
     # accepted: |s| <= 2e-3 h while the nearest singularity of z(u) (a double pole at
     # worst) is >= 1.5 h away, so that the Halley error (~ (s/h)^3 h) and the Taylor
