@@ -118,19 +118,22 @@ def simulate(
                     )
             else:
                 exact = forms
-        if exact is not None:
+        if exact is None:
+            c_lo, c_hi = im.collapse_times()
+        elif exact.collapse_lo[0] or exact.collapse_hi[0]:
             lo_, hi_ = exact.time_bounds()
             c_lo, c_hi = float(lo_[0]), float(hi_[0])
         else:
-            c_lo, c_hi = im.collapse_times()
-        collapse = (
-            "the body collapses into lambda = 0: the barrier (p_alpha + p_beta)^2 + sigma2 = "
-            f"{(state.p_alpha + state.p_beta) ** 2 + params.sigma[1]:.6g} is negative"
-        )
-        if c_hi < t_hi:
-            t_hi, kind_hi, reason_hi = c_hi, "collapse", collapse
-        if c_lo > t_lo:
-            t_lo, kind_lo, reason_lo = c_lo, "collapse", collapse
+            c_lo, c_hi = -math.inf, math.inf
+        if c_hi < t_hi or c_lo > t_lo:
+            collapse = (
+                "the body collapses into lambda = 0: the barrier (p_alpha + p_beta)^2 + sigma2 = "
+                f"{(state.p_alpha + state.p_beta) ** 2 + params.sigma[1]:.6g} is negative"
+            )
+            if c_hi < t_hi:
+                t_hi, kind_hi, reason_hi = c_hi, "collapse", collapse
+            if c_lo > t_lo:
+                t_lo, kind_lo, reason_lo = c_lo, "collapse", collapse
 
     ts = t if t_lo < t[0] and t[-1] < t_hi else t[(t > t_lo) & (t < t_hi)]
     traj = _evaluate(params, state, ts, model, tm, im, exact, rtol)
