@@ -2,10 +2,14 @@
 
 Run: python benchmarks/bench_exact.py. Prints, in one run: the generic incompressible case
 over two periods at 2,000 samples for simulate (exact and numerical internal motion) and
-for scipy's DOP853 on the plain eq56 right-hand side (rtol = 1e-10 with atol = 1e-10 and
-with scipy's default atol), each with its largest error against DOP853 at 1e-13; the same
-2,000 samples over a horizon 100 times longer (time and energy error); and
-simulate_batch throughput for N = 1, 100, 10,000 bodies.
+for scipy's DOP853 on the plain eq56 right-hand side (rtol = 1e-10 with atol from scipy's
+default down to 1e-10, and rtol = atol = 1e-12), each with its largest error against DOP853
+at 1e-13; the speed-up over DOP853 at rtol = atol = 1e-10 and over the fastest rtol = 1e-10
+run whose error is <= 1e-8; the same 2,000 samples over a horizon 100 times longer (time
+and energy error); and simulate_batch throughput for N = 1, 100, 10,000 bodies.
+
+Times are steady-state medians: each call is repeated for 0.3 s before it is timed (the
+first calls after a long computation run up to 3 times slower on this machine).
 """
 
 from __future__ import annotations
@@ -26,8 +30,12 @@ STATE = ph.State(u=1.1, v=0.3, alpha=0.2, p_u=0.4, p_v=0.25, p_alpha=0.6, beta=0
 NAMES = ("u", "v", "alpha", "beta", "lam", "p_u", "p_v", "p_alpha", "p_beta", "p_lam")
 
 
-def timed(fn, repeat: int = 9) -> tuple[float, object]:  # type: ignore[no-untyped-def]
+def timed(fn, repeat: int = 31, warm: float = 0.3) -> tuple[float, object]:  # type: ignore[no-untyped-def]
+    """Median wall time of ``repeat`` calls of fn after ``warm`` seconds of calls, and its result."""
     out = fn()
+    t_end = time.perf_counter() + warm
+    while time.perf_counter() < t_end:
+        out = fn()
     runs = []
     for _ in range(repeat):
         t0 = time.perf_counter()
@@ -47,20 +55,27 @@ def main() -> None:
     y0 = state_vector(STATE, "incompressible")
     rows = []
     for label, kw in (
+        ("rtol=1e-10 (default atol 1e-6)", dict(rtol=1e-10)),
+        ("rtol=1e-10, atol=1e-8", dict(rtol=1e-10, atol=1e-8)),
+        ("rtol=1e-10, atol=1e-9", dict(rtol=1e-10, atol=1e-9)),
         ("rtol=atol=1e-10", dict(rtol=1e-10, atol=1e-10)),
-        ("rtol=1e-10 (default atol)", dict(rtol=1e-10)),
         ("rtol=atol=1e-12", dict(rtol=1e-12, atol=1e-12)),
     ):
-        tb, sol = timed(lambda kw=kw: solve_ivp(rhs, (0.0, t[-1]), y0, method="DOP853", t_eval=t, **kw), repeat=5)
+        tb, sol = timed(lambda kw=kw: solve_ivp(rhs, (0.0, t[-1]), y0, method="DOP853", t_eval=t, **kw), repeat=9)
         rows.append((f"solve_ivp DOP853 {label} on eq56", tb, float(np.max(np.abs(sol.y.T - ref)))))
     print(f"case: generic incompressible, two periods (T = {2 * period:.4g}), {t.size} samples")
-    print(f"{'method':<52}{'time [ms]':>11}{'max error':>12}")
-    print(f"{'simulate, exact (Jacobi elliptic internal motion)':<52}{1e3 * t_ex:>11.2f}{err(tr_ex):>12.2e}")
-    print(f"{'simulate, numerical (DOP853 internal, rtol 1e-12)':<52}{1e3 * t_nu:>11.2f}{err(tr_nu):>12.2e}")
+    print(f"{'method':<56}{'time [ms]':>11}{'max error':>12}")
+    print(f"{'simulate, exact (Jacobi elliptic internal motion)':<56}{1e3 * t_ex:>11.3f}{err(tr_ex):>12.2e}")
+    print(f"{'simulate, numerical (DOP853 internal, rtol 1e-12)':<56}{1e3 * t_nu:>11.3f}{err(tr_nu):>12.2e}")
     for label, tb, eb in rows:
-        print(f"{label:<52}{1e3 * tb:>11.2f}{eb:>12.2e}")
-    ratios = ", ".join(f"{label} {tb / t_ex:.1f}x" for label, tb, _ in rows)
-    print(f"speed-up of exact over DOP853: {ratios}")
+        print(f"{label:<56}{1e3 * tb:>11.3f}{eb:>12.2e}")
+    same_tol = rows[3][1]
+    good = [tb for label, tb, eb in rows if "rtol=1e-10" in label and eb <= 1e-8]
+    print(
+        f"speed-up of exact over DOP853: {same_tol / t_ex:.1f}x over rtol=atol=1e-10, "
+        f"{min(good) / t_ex:.1f}x over the fastest rtol=1e-10 run with error <= 1e-8, "
+        f"{rows[0][1] / t_ex:.1f}x over scipy's default atol (whose error is {rows[0][2]:.0e})"
+    )
 
     t_long = np.linspace(0.0, 200 * period, 2000)
     tl, tr_long = timed(lambda: ph.simulate(PARAMS, STATE, t_long, method="exact"))
@@ -79,7 +94,7 @@ def main() -> None:
             for _ in range(n)
         ]
         tt = np.linspace(0.0, 2 * period, samples)
-        tb, _ = timed(lambda s=states, tt=tt: ph.simulate_batch(PARAMS, s, tt), repeat=3)
+        tb, _ = timed(lambda s=states, tt=tt: ph.simulate_batch(PARAMS, s, tt), repeat=3, warm=0.0)
         rate = n * samples / tb
         print(f"simulate_batch N = {n:>6}, {samples:>5} samples each: {1e3 * tb:9.1f} ms, {rate:12,.0f} samples/s")
 

@@ -206,12 +206,10 @@ class ExactInternal:
         """evaluate for one non-periodic body at increasing times: its pieces (sorted in
         time) cut the samples into runs, each mapped onto [-1, 1] and summed on its own."""
         ta, tb = self.piece_ta, self.piece_tb
-        edges = [0, *t.searchsorted(ta[1:]).tolist(), t.size]  # samples before ta[0] or after tb[-1] extrapolate
-        scale, shift = (2.0 / (tb - ta)).tolist(), ((ta + tb) / (tb - ta)).tolist()
-        x = np.empty(t.size)
-        for k, (lo, hi) in enumerate(pairwise(edges)):
-            np.multiply(t[lo:hi], scale[k], out=x[lo:hi])
-            x[lo:hi] -= shift[k]
+        cuts = t.searchsorted(ta[1:])  # samples before ta[0] or after tb[-1] extrapolate
+        edges = [0, *cuts.tolist(), t.size]
+        counts = np.diff(edges)
+        x = t * (2.0 / (tb - ta)).repeat(counts) - ((ta + tb) / (tb - ta)).repeat(counts)
         B = basis(x, DEGREE + 2)
         vals = np.empty((4, t.size))
         for k, (lo, hi) in enumerate(pairwise(edges)):
