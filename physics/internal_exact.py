@@ -148,7 +148,9 @@ class ExactInternal:
         # order the pieces by body, then time
         t_start, t_stop = (np.where(per, 0.0, t_min), np.where(per, period, t_max)) if any_per else (t_min, t_max)
         span = np.maximum(t_stop - t_start, 1e-300)
-        key = e.b + 0.5 * (e.ta - t_start[e.b]) / span[e.b]
+        # search key: body + half the piece's start as a fraction of the window; a first piece
+        # starting before the window counts as its start, so each body's keys stay in [b, b + 1/2]
+        key = e.b + 0.5 * np.maximum((e.ta - t_start[e.b]) / span[e.b], 0.0)
         coef = coef.transpose(1, 0, 2)  # (P, 4, DEGREE + 2)
         body, ta, tb = e.b, e.ta, e.tb
         if key.size > 1 and not (key[1:] >= key[:-1]).all():

@@ -290,6 +290,59 @@ def test_batch_equals_single_calls() -> None:
     assert bt.valid.all() and np.all(np.isinf(bt.singular_t))
 
 
+@pytest.mark.parametrize("params", [ONE, WELL])
+def test_batch_of_mixed_regimes_equals_single_calls(params: ph.Params) -> None:
+    """Bodies of different forms in one batch (bounded ones tabulated over a period, escaping
+    and one-root ones marched both ways, whose first backward piece may start long before
+    the window): each body's samples are its own single call's, to the same 1e-12."""
+    rng = np.random.default_rng(1)
+    base = ph.State(u=1.1, v=0.3, alpha=0.2, p_u=0.4, p_v=0.25, p_alpha=0.3, beta=0.1, lam=0.5, p_beta=-0.2, p_lam=0.2)
+    states = [
+        replace(
+            base,
+            lam=0.2 + 1.5 * rng.random(),
+            p_lam=rng.normal(),
+            p_alpha=0.5 * rng.normal(),
+            p_beta=0.5 * rng.normal(),
+        )
+        for _ in range(40)
+    ]
+    # the pair that once mixed up the pieces: a bounded body, then an escaping one whose
+    # backward march overshoots t = -3 by 15
+    states += [
+        replace(
+            base,
+            lam=1.49251885422937,
+            p_lam=-0.8224459775198497,
+            p_alpha=-0.23805118648376394,
+            p_beta=0.41983239925740046,
+        ),
+        replace(
+            base,
+            lam=1.6902558560191159,
+            p_lam=-1.0667908546472529,
+            p_alpha=0.5165884761408374,
+            p_beta=0.2325546619471873,
+        ),
+    ]
+    t = np.linspace(-3.0, 5.0, 50)
+    bt = ph.simulate_batch(params, states, t)
+    forms = set()
+    for i, s in enumerate(states):
+        fo, _ = forms_of(params, s.lam, s.p_lam, s.p_alpha, s.p_beta)
+        forms.add(int(fo.form[0]))
+        try:
+            tr = ph.simulate(params, s, t)
+        except ph.SingularMotion as exc:
+            tr = exc.trajectory
+        pos = np.searchsorted(t, tr.t)
+        assert bt.valid[i, pos].all()
+        for name in ("u", "v", "alpha", "beta", "lam", "p_lam"):
+            a, b = getattr(tr, name), getattr(bt, name)[i, pos]
+            assert np.max(np.abs(a - b), initial=0.0) < 1e-12 * max(1.0, float(np.max(np.abs(a), initial=0.0))), name
+    assert {BOUNDED, ESCAPE} <= forms
+
+
 def test_batch_marks_samples_after_a_collapse() -> None:
     state = ph.State(u=1.0, v=0.0, alpha=0.0, p_u=0.1, p_v=0.2, p_alpha=0.1, beta=0.0, lam=0.5, p_beta=0.1, p_lam=0.3)
     fo, _ = forms_of(COLLAPSE, 0.5, 0.3, 0.1, 0.1)
