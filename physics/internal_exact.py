@@ -312,7 +312,7 @@ def _march(
     from the evaluation that finds where the window ends."""
     out: list[_Ends] = []
     start = (forms.u0[bodies], forms.y0[bodies], forms.dy0[bodies], np.zeros(bodies.size))
-    n_chunk = 16  # candidates per round, growing to 256: few for a short window, few rounds for a long one
+    n_chunk = 8  # candidates per round, growing to 256: few for a short window, few rounds for a long one
     total = 0
     while True:
         j = np.arange(1, n_chunk + 1)
