@@ -8,8 +8,9 @@ at 1e-13; the speed-up over DOP853 at rtol = atol = 1e-10 and over the fastest r
 run whose error is <= 1e-8; the same 2,000 samples over a horizon 100 times longer (time
 and energy error); and simulate_batch throughput for N = 1, 100, 10,000 bodies.
 
-Times are steady-state medians: each call is repeated for 0.3 s before it is timed (the
-first calls after a long computation run up to 3 times slower on this machine).
+Times are steady-state medians: each call is repeated for 0.5 s before it is timed (the
+first calls after a long computation run up to 3 times slower on this machine): 101 calls
+for simulate, 9 for each DOP853 setting (whose single calls already last 5-20 ms).
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ STATE = ph.State(u=1.1, v=0.3, alpha=0.2, p_u=0.4, p_v=0.25, p_alpha=0.6, beta=0
 NAMES = ("u", "v", "alpha", "beta", "lam", "p_u", "p_v", "p_alpha", "p_beta", "p_lam")
 
 
-def timed(fn, repeat: int = 31, warm: float = 0.3) -> tuple[float, object]:  # type: ignore[no-untyped-def]
+def timed(fn, repeat: int = 101, warm: float = 0.5) -> tuple[float, object]:  # type: ignore[no-untyped-def]
     """Median wall time of ``repeat`` calls of fn after ``warm`` seconds of calls, and its result."""
     out = fn()
     t_end = time.perf_counter() + warm
