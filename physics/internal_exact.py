@@ -1,21 +1,30 @@
 """The exact internal motion of N bodies at once: lambda, p_lambda, alpha_int, beta.
 
 lambda(t) comes from the Jacobi forms of :mod:`physics.jacobi` (y = cosh 2 lambda in sn, cn,
-dn of the phase u, t(u) through E(am u)), inverted for t by Halley steps (t' = I y / 2 omega,
-t'' from dy/du). beta and the
-internal part of alpha are the integrals of eq72 / eq73 along it,
+dn of the phase u, t(u) through E(am u)); beta and the internal part of alpha are the
+integrals of eq72 / eq73 along it,
 
     d alpha_int / dt = (y p_alpha + p_beta) / (I (y^2 - 1)),
     d beta / dt      = (p_alpha + y p_beta) / (I (y^2 - 1))          (eq48, eq49),
 
 taken as the exact antiderivatives of their Chebyshev interpolants on short pieces.
 
-Evaluation: the time span is cut into pieces (equal steps of the phase u, graded towards a
-pole of y or a collapse, halved where a piece's Chebyshev tail exceeds ``TAIL``); on each
-piece the exact values at Lobatto nodes in t give Chebyshev series, so a sample costs one
-series evaluation, and the number of pieces grows only logarithmically with the horizon.
-A periodic (bounded) motion is tabulated over one period and continued with its
+Tabulation: the time span is cut into pieces (equal steps of the phase u, graded towards a
+pole of y or a collapse; the evaluation that finds where the window ends gives the exact
+state at every break point). On each piece the closed form is needed at the Lobatto nodes
+in t: a quintic Hermite guess of u(t) from the ends (u' = 2 omega / (I y), u'' from dy/ds)
+lands within ~1e-3 of the piece's phase length, one exact evaluation there, a Halley step,
+and a Newton step on the Taylor series whose derivatives the equation of motion gives
+(d^2 z/du^2 = P'(z) / (2 omega^2) and its derivatives) finish it; the Taylor step also
+resolves the phase beyond float precision, which matters next to a pole of y. A piece
+whose Chebyshev tail exceeds ``TAIL`` is halved. A sample then costs one series
+evaluation, and the number of pieces grows only logarithmically with the horizon. A
+periodic (bounded) motion is tabulated over one period and continued with its
 quasi-periodicity (the angles gain a fixed increment per period).
+
+Speed: a call is a few hundred numpy operations on arrays of a few to a hundred elements,
+so the code keeps their count low (per-body constants broadcast rather than gathered for
+one body, array methods rather than numpy's function wrappers, one body's pieces as slices).
 """
 
 from __future__ import annotations

@@ -23,7 +23,9 @@ and t(u) = (I sgn / (2 omega)) int z du, in closed form through E(am u | m):
 Double roots are the limits m = 0 and m = 1 (sn -> sin, tanh): the bounded motion then
 creeps towards the unstable equilibrium. The body collapses (y = 1, lambda = 0) where z(u)
 reaches sgn; those phases are found from the inverse forms, so the collapse time is exact.
-Everything is vectorised over bodies: arrays have shape (N,), point arrays carry a body index.
+JacobiForms holds N bodies (arrays of shape (N,)); each body's constants are a few dozen float
+operations (:func:`_body`), the closed forms are evaluated vectorised at arrays of phases, each
+phase with its body's index.
 """
 
 from __future__ import annotations
