@@ -157,15 +157,15 @@ class ExactInternal:
         # order the pieces by body, then time
         t_start, t_stop = (np.where(per, 0.0, t_min), np.where(per, period, t_max)) if any_per else (t_min, t_max)
         span = np.maximum(t_stop - t_start, 1e-300)
-        # search key: body + half the piece's start as a fraction of the window; a first piece
-        # starting before the window counts as its start, so each body's keys stay in [b, b + 1/2]
-        key = e.b + 0.5 * np.maximum((e.ta - t_start[e.b]) / span[e.b], 0.0)
         coef = coef.transpose(1, 0, 2)  # (P, 4, DEGREE + 2)
         body, ta, tb = e.b, e.ta, e.tb
-        if key.size > 1 and not (key[1:] >= key[:-1]).all():
-            order = key.argsort(kind="stable")
-            body, key, ta, tb, coef = body[order], key[order], ta[order], tb[order], coef[order]
+        if not (n == 1 and (ta[1:] > ta[:-1]).all()):
+            order = np.lexsort((ta, body))
+            body, ta, tb, coef = body[order], ta[order], tb[order], coef[order]
         coef = np.ascontiguousarray(coef)
+        # search key: body + half the piece's start as a fraction of the window; pieces that
+        # start before the window count from its start, so each body's keys stay in [b, b + 1/2]
+        key = body + 0.5 * np.maximum((ta - t_start[body]) / span[body], 0.0)
         count = np.bincount(body, minlength=n)
         first = count.cumsum() - count
         # angle offsets: each piece starts at the angle gained since t = 0, a break point:
