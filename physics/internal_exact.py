@@ -92,8 +92,8 @@ class ExactInternal:
         if forms.single == UNSUPPORTED or (forms.single == MIXED and (forms.form == UNSUPPORTED).any()):
             raise ValueError("the internal motion has no Jacobi form (C5^2 = 0 or a triple root of P)")
         p_alpha, p_beta = _per_body(p_alpha, n), _per_body(p_beta, n)
-        t_min = np.full(n, min(t_min, 0.0)) if isinstance(t_min, float | int) else np.minimum(_per_body(t_min, n), 0.0)
-        t_max = np.full(n, max(t_max, 0.0)) if isinstance(t_max, float | int) else np.maximum(_per_body(t_max, n), 0.0)
+        t_min = np.minimum(_per_body(t_min, n), 0.0)
+        t_max = np.maximum(_per_body(t_max, n), 0.0)
         if (forms.collapse_lo | forms.collapse_hi).any():
             t_lo, t_hi = forms.time_bounds()
             if (t_min <= t_lo).any() or (t_max >= t_hi).any():

@@ -110,16 +110,13 @@ class JacobiForms:
         f = dict(zip(_BODY_FIELDS, cols_t, strict=True))
         form = f.pop("form").astype(np.int_)
         flags = {k: f.pop(k).astype(bool) for k in ("collapse_lo", "collapse_hi", "periodic")}
-        forms_present = set(form.tolist())
-        single = forms_present.pop() if len(forms_present) == 1 else MIXED
-        return cls(form=form, single=single, **flags, **f)  # type: ignore[arg-type]
+        return cls(form=form, single=_single_form(form), **flags, **f)  # type: ignore[arg-type]
 
     # -- the closed forms ---------------------------------------------------------------
     def subset(self, sel: IntArray) -> JacobiForms:
         """The bodies ``sel`` (an index array) as forms of their own."""
         fields = {k: getattr(self, k)[sel] for k in self.__dataclass_fields__ if k != "single"}
-        present = set(fields["form"].tolist())
-        return JacobiForms(**fields, single=present.pop() if len(present) == 1 else MIXED)
+        return JacobiForms(**fields, single=_single_form(fields["form"]))
 
     def at(self, arr: Array, b: IntArray) -> Array:
         """arr[b], or arr itself for a single body (an array (1,) broadcasts)."""
@@ -224,6 +221,12 @@ class JacobiForms:
             u[ia], lo[ia], hi[ia] = un, lo_a, hi_a
             active[ia[done]] = False
         return u
+
+
+def _single_form(form: NDArray[np.int_]) -> int:
+    """The form all bodies share, or MIXED (also for no body)."""
+    present = set(form.tolist())
+    return present.pop() if len(present) == 1 else MIXED
 
 
 def _form_values(
